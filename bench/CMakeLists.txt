@@ -1,0 +1,8 @@
+# Google Benchmark suite: one executable per pass family (bench_<family>.cpp -> bin/bench_<family>).
+find_package(benchmark REQUIRED)
+file(GLOB IBSPH_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${IBSPH_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ibsph_engine benchmark::benchmark)
+endforeach()

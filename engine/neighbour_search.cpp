@@ -1,0 +1,211 @@
+#include "engine/neighbour_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "engine/morton.hpp"
+
+namespace ibsph {
+
+namespace {
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Cells along one direction: in a periodic direction the period must hold a whole number of
+// cells no smaller than the radius; otherwise cells of exactly the radius cover the box.
+int32_t cells_along(double length, double radius, bool periodic) {
+  if (periodic) return static_cast<int32_t>(std::floor(length / radius));
+  return std::max<int32_t>(1, static_cast<int32_t>(std::ceil(length / radius)));
+}
+}  // namespace
+
+NeighbourSearch::NeighbourSearch(const SearchDomain& domain, double radius) : domain_(domain), radius_(radius) {
+  const double lx = domain.x_max - domain.x_min;
+  const double ly = domain.y_max - domain.y_min;
+  if (!(radius > 0) || !std::isfinite(radius)) {
+    throw std::invalid_argument("neighbour search: radius must be positive and finite, got " + num(radius));
+  }
+  if (!(lx > 0) || !(ly > 0) || !std::isfinite(lx) || !std::isfinite(ly)) {
+    throw std::invalid_argument("neighbour search: empty or non-finite box [" + num(domain.x_min) + ", " +
+                                num(domain.x_max) + "] x [" + num(domain.y_min) + ", " + num(domain.y_max) + "]");
+  }
+  if (domain.periodic_x && lx < 2 * radius) {
+    throw std::invalid_argument("neighbour search: periodic length in x " + num(lx) +
+                                " m is shorter than two search radii (" + num(2 * radius) + " m)");
+  }
+  if (domain.periodic_y && ly < 2 * radius) {
+    throw std::invalid_argument("neighbour search: periodic length in y " + num(ly) +
+                                " m is shorter than two search radii (" + num(2 * radius) + " m)");
+  }
+  box_ = kernels::PeriodicBox::make(domain.periodic_x ? lx : 0.0, domain.periodic_y ? ly : 0.0);
+  nx_ = cells_along(lx, radius, domain.periodic_x);
+  ny_ = cells_along(ly, radius, domain.periodic_y);
+  if (int64_t(nx_) * ny_ > (int64_t(1) << 30)) {
+    throw std::invalid_argument("neighbour search: " + std::to_string(int64_t(nx_) * ny_) +
+                                " cells; the radius is too small for the box");
+  }
+  // Periodic: cells tile the period exactly (size >= radius). Open: cells of the radius.
+  inv_cell_x_ = domain.periodic_x ? nx_ / lx : 1.0 / radius;
+  inv_cell_y_ = domain.periodic_y ? ny_ / ly : 1.0 / radius;
+
+  // Rank the cells by Morton code.
+  const int32_t n_cells = nx_ * ny_;
+  std::vector<uint64_t> code(static_cast<std::size_t>(n_cells));
+  for (int32_t cy = 0; cy < ny_; ++cy)
+    for (int32_t cx = 0; cx < nx_; ++cx) code[std::size_t(cy * nx_ + cx)] = morton_code(uint32_t(cx), uint32_t(cy));
+  std::vector<int32_t> by_code(static_cast<std::size_t>(n_cells));
+  std::iota(by_code.begin(), by_code.end(), 0);
+  std::sort(by_code.begin(), by_code.end(), [&](int32_t a, int32_t b) { return code[a] < code[b]; });
+  rank_of_cell_.assign(std::size_t(n_cells), 0);
+  for (int32_t r = 0; r < n_cells; ++r) rank_of_cell_[std::size_t(by_code[r])] = r;
+
+  // Distinct adjacent cells (a periodic direction with 2 cells would otherwise list one twice).
+  adjacent_.assign(std::size_t(n_cells), {});
+  for (int32_t cy = 0; cy < ny_; ++cy) {
+    for (int32_t cx = 0; cx < nx_; ++cx) {
+      std::array<int32_t, 9> adj;
+      adj.fill(-1);
+      int count = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          int32_t ncx = cx + dx, ncy = cy + dy;
+          if (domain.periodic_x) ncx = (ncx + nx_) % nx_;
+          if (domain.periodic_y) ncy = (ncy + ny_) % ny_;
+          if (ncx < 0 || ncx >= nx_ || ncy < 0 || ncy >= ny_) continue;
+          const int32_t r = rank_of_cell_[std::size_t(ncy * nx_ + ncx)];
+          if (std::find(adj.begin(), adj.begin() + count, r) == adj.begin() + count) adj[std::size_t(count++)] = r;
+        }
+      }
+      std::sort(adj.begin(), adj.begin() + count);  // ascending rank = ascending memory
+      adjacent_[std::size_t(rank_of_cell_[std::size_t(cy * nx_ + cx)])] = adj;
+    }
+  }
+  cell_begin_.assign(std::size_t(n_cells) + 1, 0);
+}
+
+std::pair<int32_t, int32_t> NeighbourSearch::cell_of(double x, double y) const {
+  double u = (x - domain_.x_min) * inv_cell_x_;
+  double v = (y - domain_.y_min) * inv_cell_y_;
+  if (domain_.periodic_x) u -= nx_ * std::floor(u / nx_);
+  if (domain_.periodic_y) v -= ny_ * std::floor(v / ny_);
+  // Open directions clamp to the edge cells: clamping never separates two particles closer than
+  // a cell by more than one cell, so the search stays exact for particles outside the box.
+  const auto cx = std::clamp<int64_t>(static_cast<int64_t>(std::floor(u)), 0, nx_ - 1);
+  const auto cy = std::clamp<int64_t>(static_cast<int64_t>(std::floor(v)), 0, ny_ - 1);
+  constexpr int32_t side = 4;  // sub-cells per cell side; sub_cells_per_cell = side * side
+  static_assert(side * side == sub_cells_per_cell);
+  const auto sx = std::clamp<int64_t>(static_cast<int64_t>((u - double(cx)) * side), 0, side - 1);
+  const auto sy = std::clamp<int64_t>(static_cast<int64_t>((v - double(cy)) * side), 0, side - 1);
+  return {rank_of_cell_[std::size_t(cy * nx_ + cx)], int32_t(morton_code(uint32_t(sx), uint32_t(sy)))};
+}
+
+void NeighbourSearch::bin(std::span<const double> x, std::span<const double> y, int32_t n, bool order_within_cells) {
+  // Bucket = cell rank, refined (for sorting) by the Morton code of a 4 x 4 sub-cell inside the
+  // cell: the order within a cell then follows space too, while each cell stays one contiguous
+  // range because the cell rank is the bucket's leading part.
+  const int32_t sub = order_within_cells ? sub_cells_per_cell : 1;
+  const std::size_t n_cells = cell_begin_.size() - 1;
+  bucket_begin_.assign(n_cells * std::size_t(sub) + 1, 0);
+  particle_cell_.resize(std::size_t(n));
+  particle_bucket_.resize(std::size_t(n));
+  order_.resize(std::size_t(n));
+  for (int32_t i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
+      throw std::runtime_error("neighbour search: particle " + std::to_string(i) + " has a non-finite position (" +
+                               num(x[i]) + ", " + num(y[i]) + ")");
+    }
+    const auto [c, s] = cell_of(x[i], y[i]);
+    particle_cell_[std::size_t(i)] = c;
+    const int32_t bucket = c * sub + (order_within_cells ? s : 0);
+    particle_bucket_[std::size_t(i)] = bucket;
+    ++bucket_begin_[std::size_t(bucket) + 1];
+  }
+  for (std::size_t k = 1; k < bucket_begin_.size(); ++k) bucket_begin_[k] += bucket_begin_[k - 1];
+  for (std::size_t c = 0; c <= n_cells; ++c) cell_begin_[c] = bucket_begin_[c * std::size_t(sub)];
+  // Stable counting sort: order_[slot] = particle.
+  for (int32_t i = 0; i < n; ++i) order_[std::size_t(bucket_begin_[std::size_t(particle_bucket_[std::size_t(i)])]++)] = i;
+}
+
+void NeighbourSearch::sort(ParticleStore& store, FieldId<double> x, FieldId<double> y) {
+  const int32_t n = store.size();
+  bin(store[x], store[y], n, true);
+  store.permute(order_);
+}
+
+void NeighbourSearch::build(const ParticleStore& store, FieldId<double> x, FieldId<double> y) {
+  const int32_t n = store.size();
+  const auto xs = store[x];
+  const auto ys = store[y];
+  bin(xs, ys, n, false);
+  list_neighbours(xs, ys, n);
+}
+
+void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const double> y, int32_t n) {
+  constexpr int32_t lanes = kernels::block_lanes;
+  const int32_t n_blocks = (n + lanes - 1) / lanes;
+  const double r2max = radius_ * radius_;
+  n_particles_ = n;
+  neighbour_count_.assign(std::size_t(n_blocks) * lanes, 0);
+  block_begin_.resize(std::size_t(n_blocks) + 1);
+
+  // Visit every j != i within the radius, in a fixed order (adjacent cells by rank, then by
+  // slot), so the lists and every sum over them are the same on any thread count.
+  auto for_each_neighbour = [&](int32_t i, auto&& emit) {
+    const double xi = x[i], yi = y[i];
+    for (int32_t c : adjacent_[std::size_t(particle_cell_[std::size_t(i)])]) {
+      if (c < 0) break;
+      for (int32_t s = cell_begin_[std::size_t(c)]; s < cell_begin_[std::size_t(c) + 1]; ++s) {
+        const int32_t j = order_[std::size_t(s)];
+        double dx = xi - x[j], dy = yi - y[j];
+        box_.minimum_image(dx, dy);
+        if (j != i && dx * dx + dy * dy < r2max) emit(j);
+      }
+    }
+  };
+
+#pragma omp parallel for schedule(static)
+  for (int32_t b = 0; b < n_blocks; ++b) {
+    for (int32_t l = 0; l < lanes; ++l) {
+      const int32_t i = b * lanes + l;
+      if (i >= n) break;
+      int32_t count = 0;
+      for_each_neighbour(i, [&](int32_t) { ++count; });
+      neighbour_count_[std::size_t(i)] = count;
+    }
+  }
+  block_begin_[0] = 0;
+  int64_t pairs = 0;
+  for (int32_t b = 0; b < n_blocks; ++b) {
+    int32_t rows = 0;
+    for (int32_t l = 0; l < lanes; ++l) rows = std::max(rows, neighbour_count_[std::size_t(b * lanes + l)]);
+    block_begin_[std::size_t(b) + 1] = block_begin_[std::size_t(b)] + int64_t(rows) * lanes;
+  }
+  for (int32_t i = 0; i < n; ++i) pairs += neighbour_count_[std::size_t(i)];
+  pairs_ = pairs;
+  neighbour_.resize(std::size_t(block_begin_.back()));
+
+#pragma omp parallel for schedule(static)
+  for (int32_t b = 0; b < n_blocks; ++b) {
+    const int64_t rows = (block_begin_[std::size_t(b) + 1] - block_begin_[std::size_t(b)]) / lanes;
+    int32_t* base = neighbour_.data() + block_begin_[std::size_t(b)];
+    for (int32_t l = 0; l < lanes; ++l) {
+      const int32_t i = b * lanes + l;
+      int64_t k = 0;
+      if (i < n) for_each_neighbour(i, [&](int32_t j) { base[k++ * lanes + l] = j; });
+      for (; k < rows; ++k) base[k * lanes + l] = i;  // self padding (masked by r = 0)
+    }
+  }
+}
+
+kernels::NeighbourBlocksView NeighbourSearch::blocks() const {
+  return kernels::NeighbourBlocksView{std::span<const int64_t>(block_begin_),
+                                      std::span<const int32_t>(neighbour_.data(), neighbour_.size()), n_particles_};
+}
+
+}  // namespace ibsph

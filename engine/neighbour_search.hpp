@@ -1,0 +1,79 @@
+#pragma once
+// Cell grid in Morton order and the neighbour blocks built on it.
+//
+// The grid covers the domain box with square-ish cells no smaller than the search radius, so a
+// particle's neighbours lie in its own and the 8 surrounding cells. sort() reorders the particle
+// store by the Morton rank of each particle's cell (a counting sort: O(N + cells), buffers reused)
+// so cells become contiguous index ranges; build() then writes the neighbour blocks
+// (kernels/neighbour_blocks.hpp) for every particle: all j != i with |r_ij| < radius, with
+// minimum-image distances across periodic directions.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "engine/aligned.hpp"
+#include "engine/particle_store.hpp"
+#include "kernels/neighbour_blocks.hpp"
+
+namespace ibsph {
+
+struct SearchDomain {
+  double x_min = 0, x_max = 1;  // [m]; for a periodic direction the period is x_max - x_min
+  double y_min = 0, y_max = 1;
+  bool periodic_x = false;
+  bool periodic_y = false;
+};
+
+class NeighbourSearch {
+ public:
+  // Throws std::invalid_argument if the box is empty, the radius is not positive, or a periodic
+  // length is shorter than two radii (the minimum image would then be ambiguous).
+  NeighbourSearch(const SearchDomain& domain, double radius);
+
+  // Reorder every state field of `store` by the Morton rank of the particles' cells.
+  void sort(ParticleStore& store, FieldId<double> x, FieldId<double> y);
+  // Bin without reordering (the particles must already be sorted, e.g. right after sort()),
+  // then list neighbours. Positions in a periodic direction may lie outside the box: they are
+  // binned by their wrapped coordinate.
+  void build(const ParticleStore& store, FieldId<double> x, FieldId<double> y);
+
+  [[nodiscard]] kernels::NeighbourBlocksView blocks() const;
+  [[nodiscard]] kernels::PeriodicBox periodic_box() const { return box_; }
+  [[nodiscard]] double radius() const { return radius_; }
+  [[nodiscard]] int32_t cells_x() const { return nx_; }
+  [[nodiscard]] int32_t cells_y() const { return ny_; }
+  // Particles of the cell with Morton rank c: [cell_begin()[c], cell_begin()[c + 1]).
+  [[nodiscard]] std::span<const int32_t> cell_begin() const { return cell_begin_; }
+  // Total stored entries including padding, and real pairs.
+  [[nodiscard]] int64_t entries() const { return block_begin_.empty() ? 0 : block_begin_.back(); }
+  [[nodiscard]] int64_t pairs() const { return pairs_; }
+
+ private:
+  static constexpr int32_t sub_cells_per_cell = 16;
+  // Morton rank of the cell, and the Morton code of the 4 x 4 sub-cell within it.
+  [[nodiscard]] std::pair<int32_t, int32_t> cell_of(double x, double y) const;
+  void bin(std::span<const double> x, std::span<const double> y, int32_t n, bool order_within_cells);
+  void list_neighbours(std::span<const double> x, std::span<const double> y, int32_t n);
+
+  SearchDomain domain_;
+  double radius_;
+  kernels::PeriodicBox box_;
+  int32_t nx_ = 1, ny_ = 1;
+  double inv_cell_x_ = 1, inv_cell_y_ = 1;
+  std::vector<int32_t> rank_of_cell_;                     // row-major cell -> Morton rank
+  std::vector<std::array<int32_t, 9>> adjacent_;          // Morton rank -> distinct adjacent ranks (-1 = none)
+  std::vector<int32_t> particle_cell_;                    // per particle: Morton rank of its cell
+  std::vector<int32_t> particle_bucket_;                  // per particle: counting-sort bucket
+  std::vector<int32_t> bucket_begin_;                     // counting-sort offsets
+  std::vector<int32_t> cell_begin_;                       // per cell rank, n_cells + 1
+  std::vector<int32_t> order_;                            // sort permutation (old index per new slot)
+  std::vector<int32_t> neighbour_count_;                  // per particle
+  std::vector<int64_t> block_begin_;
+  aligned_vector<int32_t> neighbour_;
+  int64_t pairs_ = 0;
+  int32_t n_particles_ = 0;
+};
+
+}  // namespace ibsph

@@ -1,0 +1,13 @@
+# Catch2 v2 suite: unit, consistency/convergence and physics regression tests, one executable,
+# each TEST_CASE registered with CTest.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+file(GLOB IBSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(ibsph_tests main.cpp ${IBSPH_TEST_SOURCES})
+target_link_libraries(ibsph_tests PRIVATE ibsph_engine Catch2::Catch2)
+target_compile_definitions(ibsph_tests PRIVATE
+  IBSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  IBSPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  IBSPH_PYTHON="${IBSPH_PYTHON}")
+catch_discover_tests(ibsph_tests PROPERTIES TIMEOUT 900)

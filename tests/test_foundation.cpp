@@ -1,0 +1,341 @@
+// Foundation tests (issue 2): particle store registry and Morton sort, neighbour search against
+// brute force, Wendland kernel identities.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "engine/morton.hpp"
+#include "engine/neighbour_search.hpp"
+#include "engine/particle_store.hpp"
+#include "kernels/wendland.hpp"
+
+using namespace ibsph;
+
+namespace {
+
+struct Cloud {
+  ParticleStore store;
+  CoreFields f;
+  Cloud() : f(CoreFields::register_in(store)) {}
+};
+
+enum class Layout { random, clustered, lattice };
+
+// Fill a cloud of n particles in [0, lx] x [0, ly].
+void fill_cloud(Cloud& c, int32_t n, double lx, double ly, Layout layout, uint32_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  c.store.resize(n);
+  auto x = c.store[c.f.x];
+  auto y = c.store[c.f.y];
+  if (layout == Layout::lattice) {
+    // Square lattice filling the box row by row (the last row may be partial).
+    const auto per_row = static_cast<int32_t>(std::ceil(std::sqrt(double(n) * lx / ly)));
+    const double dx = lx / per_row;
+    for (int32_t i = 0; i < n; ++i) {
+      x[i] = (i % per_row + 0.5) * dx;
+      y[i] = (i / per_row + 0.5) * dx;
+    }
+  } else if (layout == Layout::clustered) {
+    // Ten Gaussian clumps with a spread of a few percent of the box's length: dense cells.
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::vector<std::pair<double, double>> centres;
+    for (int k = 0; k < 10; ++k) centres.emplace_back(u01(rng) * lx, u01(rng) * ly);
+    for (int32_t i = 0; i < n; ++i) {
+      const auto& [cx, cy] = centres[std::size_t(i) % centres.size()];
+      const double spread = 0.03 * std::max(lx, ly);
+      x[i] = std::clamp(cx + spread * g(rng), 0.0, lx * (1 - 1e-12));
+      y[i] = std::clamp(cy + spread * g(rng), 0.0, ly * (1 - 1e-12));
+    }
+  } else {
+    for (int32_t i = 0; i < n; ++i) {
+      x[i] = u01(rng) * lx;
+      y[i] = u01(rng) * ly;
+    }
+  }
+  auto id = c.store[c.f.id];
+  std::iota(id.begin(), id.begin() + n, 0);
+}
+
+// Pair sets as sorted keys id_i << 32 | id_j.
+using PairSet = std::vector<uint64_t>;
+uint64_t pair_key(int32_t a, int32_t b) { return (uint64_t(uint32_t(a)) << 32) | uint32_t(b); }
+
+// Independent reference: sort by the longer axis and sweep a window of one radius along it
+// (wrapping around when that axis is periodic); O(n^2) in the worst case, fine for tests.
+PairSet brute_force(const Cloud& c, double radius, double lx, double ly, const kernels::PeriodicBox& box) {
+  const int32_t n = c.store.size();
+  const bool along_x = lx >= ly;
+  const auto a = along_x ? c.store[c.f.x] : c.store[c.f.y];  // sweep coordinate
+  const auto b = along_x ? c.store[c.f.y] : c.store[c.f.x];  // the other one
+  const double la = along_x ? lx : ly;
+  const bool periodic_a = (along_x ? box.lx : box.ly) > 0;
+  const double period_b = along_x ? box.ly : box.lx;
+  const auto id = c.store[c.f.id];
+  std::vector<int32_t> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int32_t p, int32_t q) { return a[p] < a[q]; });
+  PairSet pairs;
+  for (int32_t s = 0; s < n; ++s) {
+    const int32_t i = order[std::size_t(s)];
+    for (int32_t step = 1; step < n; ++step) {
+      const int32_t t = s + step;
+      if (t >= n && !periodic_a) break;
+      const int32_t j = order[std::size_t(t % n)];
+      const double gap = a[j] - a[i] + (t >= n ? la : 0.0);  // >= 0, growing along the sweep
+      if (gap >= radius) break;
+      double db = b[i] - b[j];
+      if (period_b > 0) db -= period_b * std::round(db / period_b);
+      if (gap * gap + db * db < radius * radius) {
+        pairs.push_back(pair_key(id[i], id[j]));
+        pairs.push_back(pair_key(id[j], id[i]));
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+PairSet searched_pairs(const Cloud& c, const NeighbourSearch& search) {
+  PairSet pairs;
+  const auto view = search.blocks();
+  const auto id = c.store[c.f.id];
+  for (int32_t b = 0; b < view.n_blocks(); ++b)
+    for (int64_t k = 0; k < view.rows(b); ++k)
+      for (int32_t l = 0; l < kernels::block_lanes; ++l) {
+        const int32_t i = b * kernels::block_lanes + l;
+        const int32_t j = view.row(b, k)[l];
+        if (i >= view.n_particles || j == i) continue;
+        pairs.push_back(pair_key(id[i], id[j]));
+      }
+  std::sort(pairs.begin(), pairs.end());
+  REQUIRE(std::adjacent_find(pairs.begin(), pairs.end()) == pairs.end());  // no pair listed twice
+  return pairs;
+}
+
+}  // namespace
+
+TEST_CASE("particle store: every registered field follows its particle through a permutation", "[foundation]") {
+  Cloud c;
+  const auto extra = c.store.add_real("extra_tracer");
+  const auto extra_int = c.store.add_int("extra_tag");
+  const auto scratch = c.store.add_real("scratch_value", FieldRole::scratch, -7.0);
+  const int32_t n = 1003;
+  fill_cloud(c, n, 1.0, 1.0, Layout::random, 7);
+  auto id = c.store[c.f.id];
+  for (int32_t i = 0; i < n; ++i) {
+    c.store[extra][i] = 3.0 * id[i] + 0.5;
+    c.store[extra_int][i] = 11 * id[i];
+    c.store[c.f.kind][i] = uint8_t(id[i] % 3);
+    c.store[c.f.vx][i] = std::sin(double(id[i]));
+  }
+  REQUIRE(c.store.padded_size() % kernels::block_lanes == 0);
+  REQUIRE(c.store.padded_size() >= n);
+  REQUIRE(c.store[scratch][n - 1] == -7.0);
+
+  std::vector<int32_t> perm(static_cast<std::size_t>(n));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937(3));
+  std::vector<double> x_before(c.store[c.f.x].begin(), c.store[c.f.x].begin() + n);
+  c.store.permute(perm);
+  for (int32_t k = 0; k < n; ++k) {
+    const int32_t i = c.store[c.f.id][k];
+    REQUIRE(i == perm[std::size_t(k)]);
+    REQUIRE(c.store[extra][k] == 3.0 * i + 0.5);
+    REQUIRE(c.store[extra_int][k] == 11 * i);
+    REQUIRE(c.store[c.f.kind][k] == uint8_t(i % 3));
+    REQUIRE(c.store[c.f.vx][k] == std::sin(double(i)));
+    REQUIRE(c.store[c.f.x][k] == x_before[std::size_t(i)]);
+  }
+  // Every field the registry lists is either permuted (state) or declared scratch.
+  for (const auto& info : c.store.fields()) {
+    if (info.name == "scratch_value") REQUIRE(info.role == FieldRole::scratch);
+  }
+  REQUIRE_THROWS_WITH(c.store.add_real("x"), Catch::Contains("'x' registered twice"));
+  REQUIRE_THROWS_WITH(c.store.permute(std::vector<int32_t>(5)), Catch::Contains("5 entries for 1003"));
+}
+
+TEST_CASE("morton codes interleave the cell bits", "[foundation]") {
+  REQUIRE(morton_code(0, 0) == 0);
+  REQUIRE(morton_code(1, 0) == 1);
+  REQUIRE(morton_code(0, 1) == 2);
+  REQUIRE(morton_code(3, 3) == 15);
+  REQUIRE(morton_code(0xffffffffu, 0) == 0x5555555555555555ULL);
+  REQUIRE(morton_code(0, 0xffffffffu) == 0xaaaaaaaaaaaaaaaaULL);
+}
+
+TEST_CASE("neighbour search returns exactly the brute-force pairs", "[foundation][neighbours]") {
+  // Radii chosen for ~20 neighbours per particle on average; one box only slightly wider than
+  // two radii in each direction.
+  const auto layout = GENERATE(Layout::random, Layout::clustered, Layout::lattice);
+  const auto periodic = GENERATE(std::make_pair(false, false), std::make_pair(true, false),
+                                 std::make_pair(false, true), std::make_pair(true, true));
+  const int32_t n = GENERATE(1000, 20000, 100000);
+  const bool narrow = GENERATE(false, true);
+  // ~20 neighbours per particle; a narrow box is a strip only 2.01 radii wide across the
+  // periodic direction (or across x when nothing is periodic), with the same density.
+  const double radius_unit_box = std::sqrt(20.0 / (M_PI * n));
+  double lx = 1.0, ly = 1.0, radius = radius_unit_box;
+  if (narrow) {
+    radius = 0.01;
+    const double width = 2.01 * radius, length = double(n) * M_PI * radius * radius / 20.0 / width;
+    lx = width;
+    ly = length;
+    if (periodic.second && !periodic.first) std::swap(lx, ly);
+  }
+  Cloud c;
+  fill_cloud(c, n, lx, ly, layout, uint32_t(n + 17 * int(layout)));
+  SearchDomain domain{0.0, lx, 0.0, ly, periodic.first, periodic.second};
+  NeighbourSearch search(domain, radius);
+  search.sort(c.store, c.f.x, c.f.y);
+  search.build(c.store, c.f.x, c.f.y);
+
+  const auto box = search.periodic_box();
+  const PairSet expected = brute_force(c, radius, lx, ly, box);
+  const PairSet found = searched_pairs(c, search);
+  INFO("n = " << n << " layout " << int(layout) << " periodic " << periodic.first << periodic.second << " narrow "
+              << narrow << " pairs " << expected.size());
+  REQUIRE(found.size() == expected.size());
+  REQUIRE(found == expected);
+  REQUIRE(search.pairs() == int64_t(found.size()));
+
+  // The geometry the kernels see: r_ij under the minimum image equals the brute-force one.
+  const auto view = search.blocks();
+  const auto x = c.store[c.f.x];
+  const auto y = c.store[c.f.y];
+  double worst = 0.0;
+  for (int32_t b = 0; b < std::min(view.n_blocks(), 200); ++b)
+    for (int64_t k = 0; k < view.rows(b); ++k)
+      for (int32_t l = 0; l < kernels::block_lanes; ++l) {
+        const int32_t i = b * kernels::block_lanes + l, j = view.row(b, k)[l];
+        if (i >= n || i == j) continue;
+        double dx = x[i] - x[j], dy = y[i] - y[j];
+        box.minimum_image(dx, dy);
+        // Independent: the smallest of the nine images.
+        double best = 1e300;
+        for (int sx = -1; sx <= 1; ++sx)
+          for (int sy = -1; sy <= 1; ++sy) {
+            const double ex = x[i] - x[j] + sx * box.lx, ey = y[i] - y[j] + sy * box.ly;
+            best = std::min(best, std::hypot(ex, ey));
+          }
+        worst = std::max(worst, std::abs(std::hypot(dx, dy) - best) / best);
+      }
+  REQUIRE(worst <= 1e-14);
+}
+
+TEST_CASE("neighbour search refuses a periodic box narrower than two radii", "[foundation][neighbours]") {
+  REQUIRE_THROWS_WITH(NeighbourSearch(SearchDomain{0, 1.9, 0, 10, true, false}, 1.0),
+                      Catch::Contains("periodic length in x 1.9"));
+  REQUIRE_THROWS_WITH(NeighbourSearch(SearchDomain{0, 10, 0, 1.5, false, true}, 1.0),
+                      Catch::Contains("periodic length in y 1.5"));
+  REQUIRE_THROWS_WITH(NeighbourSearch(SearchDomain{0, 1, 0, 1, false, false}, -2.0), Catch::Contains("-2"));
+}
+
+TEST_CASE("Morton order makes neighbours close in memory", "[foundation][neighbours]") {
+  const int32_t n = 100000;
+  Cloud c;
+  const auto layout = GENERATE(Layout::random, Layout::lattice);
+  fill_cloud(c, n, 1.0, 1.0, layout, 99);
+  if (layout == Layout::lattice) {  // lattice points in random order, as a random-order reference
+    std::vector<int32_t> perm(static_cast<std::size_t>(n));
+    std::iota(perm.begin(), perm.end(), 0);
+    std::shuffle(perm.begin(), perm.end(), std::mt19937(5));
+    c.store.permute(perm);
+  }
+  // The engine's configuration: support 2.6 lattice spacings (about 20 neighbours).
+  const double radius = 2.6 / std::sqrt(double(n));
+  NeighbourSearch search(SearchDomain{0, 1, 0, 1, false, false}, radius);
+  auto mean_index_distance = [&] {
+    search.build(c.store, c.f.x, c.f.y);
+    const auto view = search.blocks();
+    double sum = 0;
+    int64_t count = 0;
+    for (int32_t b = 0; b < view.n_blocks(); ++b)
+      for (int64_t k = 0; k < view.rows(b); ++k)
+        for (int32_t l = 0; l < kernels::block_lanes; ++l) {
+          const int32_t i = b * kernels::block_lanes + l, j = view.row(b, k)[l];
+          if (i >= n || i == j) continue;
+          sum += std::abs(double(i) - double(j));
+          ++count;
+        }
+    return sum / double(count);
+  };
+  const double random_order = mean_index_distance();
+  search.sort(c.store, c.f.x, c.f.y);
+  const double morton_order = mean_index_distance();
+  std::printf("mean |i - j| over neighbour pairs, 1e5 particles (%s): random order %.1f, Morton order %.1f (ratio %.1f)\n",
+              layout == Layout::lattice ? "lattice" : "random", random_order, morton_order, random_order / morton_order);
+  // Z-order's mean is dominated by the few pairs that straddle the top-level seams of the curve
+  // (index jumps of order N/4); it scales as N h / L, i.e. as sqrt(N x particles per cell), while a
+  // random order gives N/3. At 1e5 particles and 2.6 spacings per support that theory puts the
+  // ratio near 100 (measured 95-100 here, see the printed figures); the assertion takes 90 so
+  // that the test fails on a real loss of locality (a broken sort gives ~1) and not on the
+  // cloud's draw.
+  REQUIRE(morton_order * 90.0 <= random_order);
+}
+
+TEST_CASE("Wendland quintic: partition of unity, zero gradient sum, support, derivative", "[foundation][kernel]") {
+  const double dx0 = 1e-3;
+  const auto w = kernels::WendlandQuintic::for_spacing(dx0);
+  REQUIRE(w.h == Approx(2.6e-3));
+  // Interior lattice point: sum over the whole lattice (including the point itself).
+  double sum_w = 0, sum_gx = 0, sum_gy = 0;
+  for (int a = -5; a <= 5; ++a)
+    for (int b = -5; b <= 5; ++b) {
+      const double rx = a * dx0, ry = b * dx0, r = std::hypot(rx, ry);
+      sum_w += w.value(r) * dx0 * dx0;
+      sum_gx += w.derivative_over_r(r) * rx * dx0 * dx0;
+      sum_gy += w.derivative_over_r(r) * ry * dx0 * dx0;
+    }
+  std::printf("Wendland on a lattice, h = 2.6 dx0: sum W dx0^2 = %.6f, |sum grad W dx0^2| = %.2e 1/m\n", sum_w,
+              std::hypot(sum_gx, sum_gy));
+  // The lattice sum is a quadrature of the unit integral of W; its error for this C2 kernel at
+  // 2.6 spacings per support is 1.05e-2 (an independent numpy sum gives 1.0104732), falling as
+  // the sampling refines (checked below). The 1e-3 level is reached only past h = 4 dx0, so the
+  // engine never relies on sum W V = 1: every operator is renormalised (DESIGN 3.2-3.3).
+  REQUIRE(sum_w == Approx(1.0104731521070870).epsilon(1e-12));
+  double previous_error = std::abs(sum_w - 1.0);
+  for (double ratio : {4.0, 6.0, 8.0}) {
+    const auto wr = kernels::WendlandQuintic(ratio * dx0);
+    double s = 0;
+    for (int a = -9; a <= 9; ++a)
+      for (int b = -9; b <= 9; ++b) s += wr.value(std::hypot(a * dx0, b * dx0)) * dx0 * dx0;
+    std::printf("  h = %.0f dx0: sum W dx0^2 - 1 = %.2e\n", ratio, s - 1.0);
+    REQUIRE(std::abs(s - 1.0) < previous_error);
+    previous_error = std::abs(s - 1.0);
+  }
+  REQUIRE(previous_error < 1e-3);
+  // grad W has units of 1/m^3 so sum grad W dx0^2 has units 1/m: compare with the scale 1/h.
+  REQUIRE(std::hypot(sum_gx, sum_gy) * w.h < 1e-12);
+
+  // Non-negative, vanishing at and beyond the support, continuous derivative.
+  for (int k = 0; k <= 1000; ++k) {
+    const double r = 1.2 * w.h * k / 1000.0;
+    REQUIRE(w.value(r) >= 0.0);
+    if (r >= w.h) {
+      REQUIRE(w.value(r) == 0.0);
+      REQUIRE(w.derivative(r) == 0.0);
+      REQUIRE(w.derivative_over_r(r) == 0.0);
+    }
+  }
+  // W' against a central difference of W (error O(eps^2 W''') ~ 1e-8 relative here).
+  for (int k = 1; k < 100; ++k) {
+    const double r = w.h * k / 100.0, eps = 1e-6 * w.h;
+    const double fd = (w.value(r + eps) - w.value(r - eps)) / (2 * eps);
+    REQUIRE(w.derivative(r) == Approx(fd).epsilon(1e-6).margin(1e-8 * w.w_norm / w.h));
+    REQUIRE(w.derivative_over_r(r) * r == Approx(w.derivative(r)).epsilon(1e-14));
+  }
+  // Normalisation: integral of W over the disc = 1 (midpoint rule in r).
+  double integral = 0;
+  const int m = 20000;
+  for (int k = 0; k < m; ++k) {
+    const double r = (k + 0.5) * w.h / m;
+    integral += w.value(r) * 2 * M_PI * r * (w.h / m);
+  }
+  REQUIRE(integral == Approx(1.0).epsilon(1e-8));
+}
