@@ -14,6 +14,9 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <type_traits>
+
+#include <xsimd/xsimd.hpp>
 
 namespace ibsph::kernels {
 
@@ -54,12 +57,17 @@ struct PeriodicBox {
   }
 
   // r_ij = r_i - r_j under the minimum-image convention; works for double and xsimd batches.
+  // rint / nearbyint (round half to even) compile to one rounding instruction, where std::round
+  // is a library call; ties sit at half a period, never inside the support.
   template <class T>
   void minimum_image(T& dx, T& dy) const {
-    using std::round;
-    using xsimd::round;
-    dx = dx - T(lx) * round(dx * T(inv_lx));
-    dy = dy - T(ly) * round(dy * T(inv_ly));
+    if constexpr (std::is_same_v<T, double>) {
+      dx -= lx * std::rint(dx * inv_lx);
+      dy -= ly * std::rint(dy * inv_ly);
+    } else {
+      dx = dx - T(lx) * xsimd::nearbyint(dx * T(inv_lx));
+      dy = dy - T(ly) * xsimd::nearbyint(dy * T(inv_ly));
+    }
   }
 };
 

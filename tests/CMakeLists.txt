@@ -10,4 +10,7 @@ target_compile_definitions(ibsph_tests PRIVATE
   IBSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IBSPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
   IBSPH_PYTHON="${IBSPH_PYTHON}")
-catch_discover_tests(ibsph_tests PROPERTIES TIMEOUT 900)
+# ctest -j2 runs two test processes on the 2-core machines: one OpenMP thread each, passive
+# waiting, so that busy-waiting threads never fight over the cores (tests that compare thread
+# counts set them explicitly).
+catch_discover_tests(ibsph_tests PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

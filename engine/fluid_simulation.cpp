@@ -1,0 +1,614 @@
+#include "engine/fluid_simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "engine/parallel.hpp"
+#include "kernels/boundary_pressure.hpp"
+#include "kernels/derivatives.hpp"
+#include "kernels/shifting.hpp"
+
+namespace ibsph {
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+void require_positive(double v, const char* name, const char* unit) {
+  if (!(v > 0) || !std::isfinite(v)) {
+    throw std::invalid_argument(std::string(name) + " must be positive and finite, got " + fmt(v) + " " + unit);
+  }
+}
+
+const FluidParameters& validated(const FluidParameters& p) {
+  require_positive(p.dx0, "particle spacing dx0", "m");
+  require_positive(p.rho0, "reference density rho0", "kg/m^3");
+  require_positive(p.c, "speed of sound c", "m/s");
+  if (!(p.mu >= 0) || !std::isfinite(p.mu)) {
+    throw std::invalid_argument("dynamic viscosity mu must be non-negative and finite, got " + fmt(p.mu) + " Pa s");
+  }
+  if (!(p.alpha > 0 && p.alpha < 1)) {
+    throw std::invalid_argument("time-step factor alpha must lie in (0, 1), got " + fmt(p.alpha));
+  }
+  if (!(p.beta >= 0) || !std::isfinite(p.beta)) {
+    throw std::invalid_argument("shifting coefficient beta must be non-negative, got " + fmt(p.beta));
+  }
+  return p;
+}
+
+// Fluid particles are those of kind 0; every pointwise loop goes over the real particles only.
+bool is_fluid(uint8_t kind) { return kind == static_cast<uint8_t>(ParticleKind::fluid); }
+
+}  // namespace
+
+FluidSimulation::FluidSimulation(const FluidParameters& params, const SearchDomain& domain)
+    : params_(validated(params)),
+      domain_(domain),
+      kernel_(kernels::WendlandQuintic::for_spacing(params.dx0)),
+      f_(CoreFields::register_in(store_)),
+      search_(domain, kernels::WendlandQuintic::for_spacing(params.dx0).h) {
+  ref_x_ = store_.add_real("body_frame_x");
+  ref_y_ = store_.add_real("body_frame_y");
+  ref_nx_ = store_.add_real("body_frame_nx");
+  ref_ny_ = store_.add_real("body_frame_ny");
+  const auto scratch = [&](const char* name, double fill = 0.0) {
+    return store_.add_real(name, FieldRole::scratch, fill);
+  };
+  volume_ = scratch("volume");
+  bxx_ = scratch("b_xx");
+  bxy_ = scratch("b_xy");
+  byy_ = scratch("b_yy");
+  bhxx_ = scratch("bh_xx");
+  bhxy_ = scratch("bh_xy");
+  bhyy_ = scratch("bh_yy");
+  renorm_flags_ = store_.add_byte("renormalisation_flags", FieldRole::scratch);
+  dvx_dx_ = scratch("dvx_dx");
+  dvx_dy_ = scratch("dvx_dy");
+  dvy_dx_ = scratch("dvy_dx");
+  dvy_dy_ = scratch("dvy_dy");
+  lap_vx_ = scratch("lap_vx");
+  lap_vy_ = scratch("lap_vy");
+  gx_ = scratch("grad_p_over_rho_x");
+  gy_ = scratch("grad_p_over_rho_y");
+  div_grad_p_ = scratch("div_grad_p_over_rho");
+  div_g_ = scratch("div_grad_p_over_rho_renormalised");
+  ax_ = scratch("ax");
+  ay_ = scratch("ay");
+  drho_dt_ = scratch("drho_dt");
+  vx_n_ = scratch("vx_n");
+  vy_n_ = scratch("vy_n");
+  rho_n_ = scratch("rho_n", 1.0);
+  bax_ = scratch("boundary_ax");
+  bay_ = scratch("boundary_ay");
+  shift_x_ = scratch("shift_x");
+  shift_y_ = scratch("shift_y");
+}
+
+// ---- building -------------------------------------------------------------------------------
+
+void FluidSimulation::add_fluid_particle(Vec2 position, Vec2 velocity, double pressure) {
+  if (prepared_) throw std::logic_error("add_fluid_particle: particles must be added before the first step");
+  const int32_t i = store_.size();
+  store_.resize(i + 1);
+  store_[f_.x][i] = position.x;
+  store_[f_.y][i] = position.y;
+  store_[f_.vx][i] = velocity.x;
+  store_[f_.vy][i] = velocity.y;
+  store_[f_.p][i] = pressure;
+  store_[f_.rho][i] = params_.rho0 + (pressure - params_.p0) / (params_.c * params_.c);  // eq. 3
+  store_[f_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;
+  store_[f_.kind][i] = static_cast<uint8_t>(ParticleKind::fluid);
+  store_[f_.owner][i] = -1;
+  store_[f_.id][i] = i;
+}
+
+int32_t FluidSimulation::add_wall(const WallMotion& motion) {
+  walls_.push_back(motion);
+  return static_cast<int32_t>(walls_.size()) - 1;
+}
+
+void FluidSimulation::add_wall_particle(int32_t wall, Vec2 position, Vec2 normal) {
+  if (prepared_) throw std::logic_error("add_wall_particle: particles must be added before the first step");
+  if (wall < 0 || wall >= static_cast<int32_t>(walls_.size())) {
+    throw std::invalid_argument("add_wall_particle: no wall " + std::to_string(wall));
+  }
+  const double norm = std::hypot(normal.x, normal.y);
+  if (!(norm > 0)) throw std::invalid_argument("add_wall_particle: zero normal");
+  const int32_t i = store_.size();
+  store_.resize(i + 1);
+  store_[f_.x][i] = position.x;
+  store_[f_.y][i] = position.y;
+  store_[f_.vx][i] = walls_[std::size_t(wall)].velocity.x;
+  store_[f_.vy][i] = walls_[std::size_t(wall)].velocity.y;
+  store_[f_.p][i] = params_.p0;
+  store_[f_.rho][i] = params_.rho0;
+  store_[f_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;
+  store_[f_.kind][i] = static_cast<uint8_t>(ParticleKind::wall);
+  store_[f_.owner][i] = wall;
+  store_[f_.id][i] = i;
+  store_[f_.nx][i] = normal.x / norm;
+  store_[f_.ny][i] = normal.y / norm;
+  store_[f_.arc_length][i] = params_.dx0;
+}
+
+void FluidSimulation::add_wall_segment(int32_t wall, Vec2 a, Vec2 b, Vec2 normal) {
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const auto intervals = static_cast<int64_t>(std::llround(length / params_.dx0));
+  if (intervals == 0) {
+    add_wall_particle(wall, a, normal);
+    return;
+  }
+  for (int64_t k = 0; k <= intervals; ++k) {
+    const double s = double(k) / double(intervals);
+    add_wall_particle(wall, {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y)}, normal);
+  }
+}
+
+int32_t FluidSimulation::add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial) {
+  if (prepared_) throw std::logic_error("add_body: bodies must be added before the first step");
+  if (!shape) throw std::invalid_argument("add_body: no shape");
+  require_positive(density, "body density", "kg/m^3");
+  RigidBody body;
+  body.shape = std::move(shape);
+  body.density = density;
+  body.state = initial;
+  body.state_n = initial;
+  bodies_.push_back(body);
+  const auto index = static_cast<int32_t>(bodies_.size()) - 1;
+  const auto& b = bodies_.back();
+  const SurfaceSamples surface = b.shape->surface(params_.dx0);
+  for (std::size_t k = 0; k < surface.points.size(); ++k) {
+    const int32_t i = store_.size();
+    store_.resize(i + 1);
+    const Vec2 p = b.to_world(surface.points[k]);
+    const Vec2 n = rotate(surface.normals[k], b.state.angle);
+    const Vec2 v = b.state.velocity + cross_z(b.state.angular_velocity, p - b.state.position);
+    store_[f_.x][i] = p.x;
+    store_[f_.y][i] = p.y;
+    store_[f_.vx][i] = v.x;
+    store_[f_.vy][i] = v.y;
+    store_[f_.p][i] = params_.p0;
+    store_[f_.rho][i] = params_.rho0;
+    store_[f_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;
+    store_[f_.kind][i] = static_cast<uint8_t>(ParticleKind::body);
+    store_[f_.owner][i] = index;
+    store_[f_.id][i] = i;
+    store_[f_.nx][i] = n.x;
+    store_[f_.ny][i] = n.y;
+    store_[f_.arc_length][i] = surface.arc_lengths[k];
+    store_[ref_x_][i] = surface.points[k].x;
+    store_[ref_y_][i] = surface.points[k].y;
+    store_[ref_nx_][i] = surface.normals[k].x;
+    store_[ref_ny_][i] = surface.normals[k].y;
+  }
+  return index;
+}
+
+bool FluidSimulation::inside_any_body(Vec2 p, double margin) const {
+  const auto box = search_.periodic_box();
+  for (const auto& b : bodies_) {
+    double dx = p.x - b.state.position.x, dy = p.y - b.state.position.y;
+    box.minimum_image(dx, dy);
+    if (b.shape->signed_distance(rotate({dx, dy}, -b.state.angle)) < margin) return true;
+  }
+  return false;
+}
+
+int32_t FluidSimulation::fluid_count() const {
+  const auto kind = store_[f_.kind];
+  return static_cast<int32_t>(std::count_if(kind.begin(), kind.begin() + store_.size(), is_fluid));
+}
+
+// ---- the pipeline ---------------------------------------------------------------------------
+
+std::vector<std::string_view> FluidSimulation::pipeline_passes() {
+  return {"boundary_kinematics", "volumes",          "renormalisation",
+          "velocity_gradient",   "velocity_laplacian", "boundary_pressure",
+          "pressure_gradient",   "pressure_second_derivatives", "rates", "body_forces"};
+}
+
+void FluidSimulation::run_pass(std::string_view name) {
+  if (!prepared_) prepare_step();
+  if (name == "boundary_kinematics") return pass_boundary_kinematics();
+  if (name == "volumes") return pass_volumes();
+  if (name == "renormalisation") return pass_renormalisation();
+  if (name == "velocity_gradient") return pass_velocity_gradient();
+  if (name == "velocity_laplacian") return pass_velocity_laplacian();
+  if (name == "boundary_pressure") return pass_boundary_pressure();
+  if (name == "pressure_gradient") return pass_pressure_gradient();
+  if (name == "pressure_second_derivatives") return pass_pressure_second_derivatives();
+  if (name == "rates") return pass_rates();
+  if (name == "body_forces") return pass_body_forces();
+  throw std::invalid_argument("run_pass: unknown pass '" + std::string(name) + "'");
+}
+
+kernels::PairContext FluidSimulation::pair_context() const {
+  return kernels::PairContext{search_.blocks(), search_.periodic_box(), kernel_, store_[f_.x], store_[f_.y],
+                              store_[volume_]};
+}
+
+void FluidSimulation::prepare_step() {
+  search_.sort(store_, f_.x, f_.y);
+  search_.build(store_, f_.x, f_.y);
+  prepared_ = true;
+  compute_time_step();
+}
+
+void FluidSimulation::compute_time_step() {
+  const auto ctx = pair_context();
+  const int32_t n_blocks = ctx.blocks.n_blocks();
+  double dmin = std::numeric_limits<double>::infinity();
+  for_each_block_range(n_blocks, [&](kernels::BlockRange r) {
+    const double d = kernels::min_pair_distance(ctx, r);  // min is exact: thread-count independent
+#pragma omp critical(ibsph_min_pair)
+    dmin = std::min(dmin, d);
+  });
+  if (!std::isfinite(dmin)) dmin = params_.dx0;  // no pairs at all: a lone particle
+  min_pair_distance_ = dmin;
+  // V_max over every particle (fluid, walls, bodies); max is exact on any thread count.
+  const auto vx = store_[f_.vx];
+  const auto vy = store_[f_.vy];
+  double vmax2 = 0;
+  const int32_t n = store_.size();
+#pragma omp parallel for schedule(static) reduction(max : vmax2)
+  for (int32_t i = 0; i < n; ++i) vmax2 = std::max(vmax2, vx[i] * vx[i] + vy[i] * vy[i]);
+  const double umax = params_.c + std::sqrt(vmax2);
+  double dt = dmin / umax;  // eq. 29, acoustic limit
+  if (params_.mu > 0) dt = std::min(dt, params_.rho0 * dmin * dmin / params_.mu);  // viscous limit
+  dt_ = params_.alpha * dt;
+}
+
+void FluidSimulation::pass_boundary_kinematics() {
+  // Walls move with a constant prescribed velocity: velocity set, acceleration zero. Body
+  // particles follow their body rigidly at the stage's velocity; their acceleration is the body's
+  // predicted one (its last computed acceleration), linear + angular + centripetal (eq. 13).
+  // Positions are held at r^n through the step (DESIGN 3.9).
+  const int32_t n = store_.size();
+  const auto kind = store_[f_.kind];
+  const auto owner = store_[f_.owner];
+  const auto x = store_[f_.x], y = store_[f_.y];
+  auto vx = store_[f_.vx], vy = store_[f_.vy], ax = store_[bax_], ay = store_[bay_];
+  const auto box = search_.periodic_box();
+  for (int32_t i = 0; i < n; ++i) {
+    if (kind[i] == static_cast<uint8_t>(ParticleKind::wall)) {
+      const auto& w = walls_[std::size_t(owner[i])];
+      vx[i] = w.velocity.x;
+      vy[i] = w.velocity.y;
+      ax[i] = 0;
+      ay[i] = 0;
+    } else if (kind[i] == static_cast<uint8_t>(ParticleKind::body)) {
+      const auto& b = bodies_[std::size_t(owner[i])];
+      double rx = x[i] - b.state.position.x, ry = y[i] - b.state.position.y;  // X^n: held in the stages
+      box.minimum_image(rx, ry);
+      const Vec2 r{rx, ry};
+      const double omega = b.state.angular_velocity;
+      const Vec2 v = b.state.velocity + cross_z(omega, r);
+      const Vec2 a = b.acceleration + cross_z(b.angular_acceleration, r) - (omega * omega) * r;
+      vx[i] = v.x;
+      vy[i] = v.y;
+      ax[i] = a.x;
+      ay[i] = a.y;
+    }
+  }
+}
+
+void FluidSimulation::pass_body_forces() {
+  // Direct method, eqs. 16-17: f_b = sum_j (-P_j n_j + n_j . tau_j) dS_j, m_b = sum_j R_j x (...),
+  // tau = mu (grad V + grad V^T) at the body particle. Serial, in particle order (deterministic).
+  if (bodies_.empty()) return;
+  for (auto& b : bodies_) {
+    b.force = {};
+    b.torque = 0;
+  }
+  const int32_t n = store_.size();
+  const auto kind = store_[f_.kind];
+  const auto owner = store_[f_.owner];
+  const auto x = store_[f_.x], y = store_[f_.y], p = store_[f_.p], nx = store_[f_.nx], ny = store_[f_.ny];
+  const auto ds = store_[f_.arc_length];
+  const auto dvx_dx = store_[dvx_dx_], dvx_dy = store_[dvx_dy_], dvy_dx = store_[dvy_dx_], dvy_dy = store_[dvy_dy_];
+  const double mu = params_.mu;
+  const auto box = search_.periodic_box();
+  for (int32_t i = 0; i < n; ++i) {
+    if (kind[i] != static_cast<uint8_t>(ParticleKind::body)) continue;
+    auto& b = bodies_[std::size_t(owner[i])];
+    const double txx = 2 * mu * dvx_dx[i], tyy = 2 * mu * dvy_dy[i], txy = mu * (dvx_dy[i] + dvy_dx[i]);
+    const Vec2 traction{-p[i] * nx[i] + txx * nx[i] + txy * ny[i], -p[i] * ny[i] + txy * nx[i] + tyy * ny[i]};
+    double rx = x[i] - b.state.position.x, ry = y[i] - b.state.position.y;  // X^n: held in the stages
+    box.minimum_image(rx, ry);
+    b.force += ds[i] * traction;
+    b.torque += ds[i] * cross({rx, ry}, traction);
+  }
+  for (auto& b : bodies_) {
+    const double mass = b.mass();
+    b.contact_force = wall_contact_force(b, contact_planes_, params_.contact);
+    const Vec2 net_weight = (mass - params_.rho0 * b.shape->area()) * params_.gravity;  // DESIGN 3.5
+    b.acceleration = (1.0 / mass) * (b.force + net_weight + b.contact_force);  // eq. 14
+    b.angular_acceleration = b.torque / b.inertia();                            // eq. 15
+  }
+}
+
+void FluidSimulation::pass_volumes() {
+  const int32_t n = store_.padded_size();
+  const auto m = store_[f_.mass];
+  const auto rho = store_[f_.rho];
+  auto volume = store_[volume_];
+#pragma omp parallel for schedule(static)
+  for (int32_t i = 0; i < n; ++i) volume[i] = m[i] / rho[i];  // omega = m / rho
+}
+
+void FluidSimulation::pass_renormalisation() {
+  const auto ctx = pair_context();
+  const kernels::RenormalisationOut out{{store_[bxx_], store_[bxy_], store_[byy_]},
+                                        {store_[bhxx_], store_[bhxy_], store_[bhyy_]},
+                                        store_[renorm_flags_]};
+  for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) {
+    kernels::renormalisation(ctx, out, r, params_.renormalisation);
+  });
+}
+
+void FluidSimulation::pass_velocity_gradient() {
+  const auto ctx = pair_context();
+  const kernels::SymTensorIn b{store_[bxx_], store_[bxy_], store_[byy_]};
+  const kernels::VectorIn v{store_[f_.vx], store_[f_.vy]};
+  const kernels::VectorGradientOut g{store_[dvx_dx_], store_[dvx_dy_], store_[dvy_dx_], store_[dvy_dy_]};
+  for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) { kernels::vector_gradient(ctx, b, v, g, r); });
+}
+
+void FluidSimulation::pass_velocity_laplacian() {
+  const auto ctx = pair_context();
+  const kernels::SymTensorIn bh{store_[bhxx_], store_[bhxy_], store_[bhyy_]};
+  const kernels::VectorIn v{store_[f_.vx], store_[f_.vy]};
+  const kernels::VectorGradientIn g{store_[dvx_dx_], store_[dvx_dy_], store_[dvy_dx_], store_[dvy_dy_]};
+  const kernels::VectorOut lap{store_[lap_vx_], store_[lap_vy_]};
+  for_each_block_range(ctx.blocks.n_blocks(),
+                       [&](kernels::BlockRange r) { kernels::vector_laplacian(ctx, bh, v, g, lap, r); });
+}
+
+void FluidSimulation::pass_boundary_pressure() {
+  const auto ctx = pair_context();
+  const kernels::BoundaryPressureIn in{
+      {store_[bxx_], store_[bxy_], store_[byy_]},
+      store_[f_.rho],
+      store_[f_.kind],
+      {store_[f_.nx], store_[f_.ny]},
+      {store_[bax_], store_[bay_]},
+      {store_[lap_vx_], store_[lap_vy_]},
+      params_.mu / params_.rho0,
+      params_.body_force.x,
+      params_.body_force.y,
+      params_.p0};
+  auto p = store_[f_.p];
+  for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) { kernels::boundary_pressure(ctx, in, p, r); });
+  // Boundary density from the EOS (eq. 3).
+  const int32_t n = store_.size();
+  const auto kind = store_[f_.kind];
+  auto rho = store_[f_.rho];
+  const double inv_c2 = 1.0 / (params_.c * params_.c);
+  for (int32_t i = 0; i < n; ++i) {
+    if (!is_fluid(kind[i])) rho[i] = params_.rho0 + (p[i] - params_.p0) * inv_c2;
+  }
+}
+
+void FluidSimulation::pass_pressure_gradient() {
+  const auto ctx = pair_context();
+  const kernels::SymTensorIn b{store_[bxx_], store_[bxy_], store_[byy_]};
+  const kernels::PressureIn pr{store_[f_.p], store_[f_.rho]};
+  const kernels::VectorOut g{store_[gx_], store_[gy_]};
+  for_each_block_range(ctx.blocks.n_blocks(),
+                       [&](kernels::BlockRange r) { kernels::pressure_gradient(ctx, b, pr, g, r); });
+}
+
+void FluidSimulation::pass_pressure_second_derivatives() {
+  const auto ctx = pair_context();
+  const kernels::SymTensorIn b{store_[bxx_], store_[bxy_], store_[byy_]};
+  const kernels::SymTensorIn bh{store_[bhxx_], store_[bhxy_], store_[bhyy_]};
+  const kernels::PressureIn pr{store_[f_.p], store_[f_.rho]};
+  const kernels::VectorIn g{store_[gx_], store_[gy_]};
+  const auto div_grad_p = store_[div_grad_p_];
+  const auto div_g = store_[div_g_];
+  for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) {
+    kernels::pressure_laplacian(ctx, bh, pr, g, div_grad_p, r);  // eq. 10
+    kernels::divergence(ctx, b, g, div_g, r);                     // eq. 9
+  });
+}
+
+void FluidSimulation::pass_rates() {
+  const int32_t n = store_.size();
+  const auto kind = store_[f_.kind];
+  const auto rho = store_[f_.rho];
+  const auto gx = store_[gx_], gy = store_[gy_], lx = store_[lap_vx_], ly = store_[lap_vy_];
+  const auto dxx = store_[dvx_dx_], dyy = store_[dvy_dy_], dg = store_[div_g_], dgp = store_[div_grad_p_];
+  auto ax = store_[ax_], ay = store_[ay_], drho = store_[drho_dt_];
+  const double mu = params_.mu, bx = params_.body_force.x, by = params_.body_force.y, dt = dt_;
+#pragma omp parallel for schedule(static)
+  for (int32_t i = 0; i < n; ++i) {
+    if (!is_fluid(kind[i])) {
+      ax[i] = ay[i] = drho[i] = 0;
+      continue;
+    }
+    // Momentum (DESIGN 3.5): dV/dt = -G + (mu / rho) <lap V> + b.
+    ax[i] = -gx[i] + mu / rho[i] * lx[i] + bx;
+    ay[i] = -gy[i] + mu / rho[i] * ly[i] + by;
+    // Modified continuity, eq. 8: drho/dt = -rho [div V + dt (<div <grad P/rho>> - <div grad P/rho>)].
+    drho[i] = -rho[i] * (dxx[i] + dyy[i] + dt * (dg[i] - dgp[i]));
+  }
+}
+
+void FluidSimulation::stage_update(int which) {
+  const int32_t n = store_.size();
+  const auto kind = store_[f_.kind];
+  auto vx = store_[f_.vx], vy = store_[f_.vy], rho = store_[f_.rho], p = store_[f_.p];
+  auto vxn = store_[vx_n_], vyn = store_[vy_n_], rhon = store_[rho_n_];
+  const auto ax = store_[ax_], ay = store_[ay_], drho = store_[drho_dt_];
+  const double dt = dt_, c2 = params_.c * params_.c, rho0 = params_.rho0, p0 = params_.p0;
+#pragma omp parallel for schedule(static)
+  for (int32_t i = 0; i < n; ++i) {
+    if (!is_fluid(kind[i])) continue;
+    if (which == 0) {
+      // Predictor: X* = X^n + dt rate(n); keep X^n for the corrector.
+      vxn[i] = vx[i];
+      vyn[i] = vy[i];
+      rhon[i] = rho[i];
+      vx[i] = vxn[i] + dt * ax[i];
+      vy[i] = vyn[i] + dt * ay[i];
+      rho[i] = rhon[i] + dt * drho[i];
+    } else {
+      // Corrector X** = X^n + dt rate(*), then X^{n+1} = (X* + X**) / 2 (eqs. 26-27).
+      vx[i] = 0.5 * (vx[i] + vxn[i] + dt * ax[i]);
+      vy[i] = 0.5 * (vy[i] + vyn[i] + dt * ay[i]);
+      rho[i] = 0.5 * (rho[i] + rhon[i] + dt * drho[i]);
+    }
+    p[i] = p0 + c2 * (rho[i] - rho0);  // eq. 3
+  }
+  // Bodies, the same predictor-corrector on velocities (DESIGN 3.9).
+  for (auto& b : bodies_) {
+    if (which == 0) {
+      b.state_n = b.state;
+      b.state.velocity = b.state_n.velocity + dt * b.acceleration;
+      b.state.angular_velocity = b.state_n.angular_velocity + dt * b.angular_acceleration;
+    } else {
+      b.state.velocity = 0.5 * (b.state.velocity + b.state_n.velocity + dt * b.acceleration);
+      b.state.angular_velocity =
+          0.5 * (b.state.angular_velocity + b.state_n.angular_velocity + dt * b.angular_acceleration);
+    }
+  }
+}
+
+void FluidSimulation::stage(int which) {
+  pass_boundary_kinematics();
+  pass_volumes();
+  pass_renormalisation();
+  pass_velocity_gradient();
+  pass_velocity_laplacian();
+  pass_boundary_pressure();
+  pass_pressure_gradient();
+  pass_pressure_second_derivatives();
+  pass_rates();
+  pass_body_forces();
+  stage_update(which);
+}
+
+void FluidSimulation::advect_and_shift() {
+  const int32_t n = store_.size();
+  const auto kind = store_[f_.kind];
+  auto x = store_[f_.x], y = store_[f_.y];
+  const auto vx = store_[f_.vx], vy = store_[f_.vy];
+  const double dt = dt_;
+  const auto box = search_.periodic_box();
+  const auto wrap = [&](int32_t i) {
+    if (box.lx > 0) x[i] -= box.lx * std::floor((x[i] - domain_.x_min) * box.inv_lx);
+    if (box.ly > 0) y[i] -= box.ly * std::floor((y[i] - domain_.y_min) * box.inv_ly);
+  };
+  double vmax2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2)
+  for (int32_t i = 0; i < n; ++i) {
+    if (!is_fluid(kind[i])) continue;
+    x[i] += dt * vx[i];  // eq. 28
+    y[i] += dt * vy[i];
+    vmax2 = std::max(vmax2, vx[i] * vx[i] + vy[i] * vy[i]);
+  }
+  if (params_.beta > 0 && vmax2 > 0) {
+    // Eq. 30 at r^{n+1}, with the neighbour blocks of r^n: the step moves particles by about
+    // 0.03 dx0, far inside the support, and pairs beyond it are dropped by the r < h test.
+    const auto ctx = pair_context();
+    const kernels::ShiftingIn in{kind, {store_[f_.nx], store_[f_.ny]}, params_.beta * std::sqrt(vmax2) * dt};
+    const kernels::VectorOut dr{store_[shift_x_], store_[shift_y_]};
+    for_each_block_range(ctx.blocks.n_blocks(),
+                         [&](kernels::BlockRange r) { kernels::shifting_displacement(ctx, in, dr, r); });
+    const auto sx = store_[shift_x_], sy = store_[shift_y_];
+#pragma omp parallel for schedule(static)
+    for (int32_t i = 0; i < n; ++i) {
+      x[i] += sx[i];
+      y[i] += sy[i];
+    }
+  }
+  // Bodies: X^{n+1} = X^n + dt V^{n+1}, theta likewise; their particles follow rigidly.
+  for (auto& b : bodies_) {
+    b.state.position += dt * b.state.velocity;
+    b.state.angle += dt * b.state.angular_velocity;
+    if (box.lx > 0) b.state.position.x -= box.lx * std::floor((b.state.position.x - domain_.x_min) * box.inv_lx);
+    if (box.ly > 0) b.state.position.y -= box.ly * std::floor((b.state.position.y - domain_.y_min) * box.inv_ly);
+  }
+  const auto owner = store_[f_.owner];
+  const auto rx = store_[ref_x_], ry = store_[ref_y_], rnx = store_[ref_nx_], rny = store_[ref_ny_];
+  auto nx = store_[f_.nx], ny = store_[f_.ny];
+  for (int32_t i = 0; i < n; ++i) {
+    if (kind[i] == static_cast<uint8_t>(ParticleKind::body)) {
+      const auto& b = bodies_[std::size_t(owner[i])];
+      const Vec2 p = b.to_world({rx[i], ry[i]});
+      const Vec2 normal = rotate({rnx[i], rny[i]}, b.state.angle);
+      x[i] = p.x;
+      y[i] = p.y;
+      nx[i] = normal.x;
+      ny[i] = normal.y;
+    }
+    if (is_fluid(kind[i]) || kind[i] == static_cast<uint8_t>(ParticleKind::body)) wrap(i);
+  }
+}
+
+void FluidSimulation::check_state() const {
+  const int32_t n = store_.size();
+  const auto kind = store_[f_.kind];
+  const auto x = store_[f_.x], y = store_[f_.y], vx = store_[f_.vx], vy = store_[f_.vy], rho = store_[f_.rho];
+  const auto id = store_[f_.id];
+  const double bound = params_.max_density_ratio;
+  for (int32_t i = 0; i < n; ++i) {
+    const bool finite = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(vx[i]) && std::isfinite(vy[i]) &&
+                        std::isfinite(rho[i]);
+    const double ratio = rho[i] / params_.rho0 - 1.0;
+    if (!finite || std::abs(ratio) > bound) {
+      std::ostringstream msg;
+      msg << "blow-up at step " << steps_ << ", t = " << time_ << " s: particle id " << id[i] << " ("
+          << (is_fluid(kind[i]) ? "fluid" : "boundary") << ") at (" << x[i] << ", " << y[i] << ") m has v = (" << vx[i]
+          << ", " << vy[i] << ") m/s, rho = " << rho[i] << " kg/m^3";
+      if (finite) msg << " (|rho/rho0 - 1| = " << std::abs(ratio) << " > " << bound << ")";
+      throw BlowUpError(msg.str());
+    }
+  }
+}
+
+void FluidSimulation::step() {
+  prepare_step();
+  stage(0);
+  stage(1);
+  advect_and_shift();
+  time_ += dt_;
+  ++steps_;
+  check_state();
+}
+
+void FluidSimulation::run_until(double t_end) {
+  while (time_ < t_end) step();
+}
+
+FluidMonitor FluidSimulation::monitor() const {
+  FluidMonitor m;
+  m.time = time_;
+  m.min_density = std::numeric_limits<double>::infinity();
+  m.max_density = -std::numeric_limits<double>::infinity();
+  const int32_t n = store_.size();
+  const auto kind = store_[f_.kind];
+  const auto mass = store_[f_.mass], vx = store_[f_.vx], vy = store_[f_.vy], rho = store_[f_.rho];
+  // Serial, in particle order: the same sums on any thread count.
+  for (int32_t i = 0; i < n; ++i) {
+    if (!is_fluid(kind[i])) continue;
+    m.mass += mass[i];
+    m.momentum.x += mass[i] * vx[i];
+    m.momentum.y += mass[i] * vy[i];
+    const double v2 = vx[i] * vx[i] + vy[i] * vy[i];
+    m.kinetic_energy += 0.5 * mass[i] * v2;
+    m.max_speed = std::max(m.max_speed, std::sqrt(v2));
+    m.min_density = std::min(m.min_density, rho[i]);
+    m.max_density = std::max(m.max_density, rho[i]);
+  }
+  return m;
+}
+
+}  // namespace ibsph

@@ -1,0 +1,159 @@
+#pragma once
+// The weakly compressible fluid solver with walls (DESIGN 3.4-3.6, 3.9, 3.10).
+//
+// One step (DESIGN 3.9): Morton sort and neighbour blocks at r^n, then two stages at fixed
+// positions (predictor from state n, corrector from state *), each running the fixed pipeline of
+// `pipeline_passes()`; then V^{n+1} = (V* + V**)/2, rho^{n+1} = (rho* + rho**)/2 (eqs. 26-27),
+// r^{n+1} = r^n + dt V^{n+1} (eq. 28) for fluid particles, and particle shifting (eq. 30).
+//
+// Walls are one layer of boundary particles with a prescribed velocity (walls that slide along
+// themselves, like the moving plates of Couette flow, keep their particles in place: the wall is
+// translation invariant) and a pressure from eq. 13.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/neighbour_search.hpp"
+#include "engine/particle_store.hpp"
+#include "engine/rigid_body.hpp"
+#include "engine/vec2.hpp"
+#include "kernels/renormalisation.hpp"
+#include "kernels/wendland.hpp"
+
+namespace ibsph {
+
+struct FluidParameters {
+  double dx0 = 0;                  // initial particle spacing [m]
+  double rho0 = 1000;              // reference density [kg/m^3]
+  double mu = 1e-3;                // dynamic viscosity [Pa s]
+  double c = 1;                    // speed of sound [m/s]
+  double p0 = 0;                   // background pressure in the EOS P - P0 = c^2 (rho - rho0) [Pa]
+  double alpha = 0.5;              // time-step factor of eq. 29
+  double beta = 0;                 // shifting coefficient of eq. 30 (0 = off)
+  Vec2 body_force{};               // uniform body force on the fluid [m/s^2]
+  double max_density_ratio = 0.5;  // blow-up guard: |rho / rho0 - 1| above this stops the run
+  Vec2 gravity{};                  // on bodies only, as net weight (M - rho0 A) g (DESIGN 3.5) [m/s^2]
+  ContactModel contact{};          // body-wall repulsion (range 0 = off)
+  kernels::RenormalisationParams renormalisation{};
+};
+
+struct WallMotion {
+  Vec2 velocity{};  // prescribed velocity of the wall's particles [m/s], constant in time
+};
+
+// Totals over fluid particles (per unit depth).
+struct FluidMonitor {
+  double time = 0;
+  double mass = 0;          // [kg/m]
+  Vec2 momentum{};          // [kg/s]
+  double kinetic_energy = 0;  // [J/m]
+  double max_speed = 0;     // [m/s]
+  double min_density = 0, max_density = 0;
+};
+
+// A run stopped because the state is no longer physical (non-finite values or a density ratio
+// outside the bound). The message names the step, time and first bad particle.
+struct BlowUpError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class FluidSimulation {
+ public:
+  FluidSimulation(const FluidParameters& params, const SearchDomain& domain);
+
+  // ---- building the case (before the first step) ------------------------------------------
+  // Particles get volume dx0^2 and mass rho0 dx0^2 (DESIGN 3.11).
+  void add_fluid_particle(Vec2 position, Vec2 velocity = {}, double pressure = 0);
+  int32_t add_wall(const WallMotion& motion);
+  void add_wall_particle(int32_t wall, Vec2 position, Vec2 outward_normal);
+  // A straight wall from a to b (inclusive) with particles every dx0 and the given normal
+  // (pointing into the fluid).
+  void add_wall_segment(int32_t wall, Vec2 a, Vec2 b, Vec2 outward_normal);
+
+  // A rigid body with the direct boundary treatment: one layer of body particles on its surface
+  // at spacing about dx0 (DESIGN 3.6, 3.11). Returns the body index.
+  int32_t add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial);
+  // Planes the bodies are kept off by the contact force (the channel walls).
+  void add_contact_plane(const ContactPlane& plane) { contact_planes_.push_back(plane); }
+  // True if p lies inside a body or closer than `margin` to its surface (for laying out fluid).
+  [[nodiscard]] bool inside_any_body(Vec2 p, double margin) const;
+
+  // ---- running ------------------------------------------------------------------------------
+  void step();                          // one predictor-corrector step
+  void run_until(double t_end);         // steps until time() >= t_end (last step not shortened)
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] double last_dt() const { return dt_; }
+  [[nodiscard]] int64_t steps() const { return steps_; }
+  [[nodiscard]] FluidMonitor monitor() const;
+
+  // ---- the pipeline, pass by pass (for the bench suite) -------------------------------------
+  // Names of the passes of one stage, in order (DESIGN 3.10).
+  static std::vector<std::string_view> pipeline_passes();
+  void prepare_step();                  // sort, neighbour blocks, dt (start of a step)
+  void run_pass(std::string_view name);  // one pass of a stage, on the current state
+
+  // ---- state --------------------------------------------------------------------------------
+  [[nodiscard]] ParticleStore& store() { return store_; }
+  [[nodiscard]] const ParticleStore& store() const { return store_; }
+  [[nodiscard]] const CoreFields& fields() const { return f_; }
+  [[nodiscard]] const FluidParameters& parameters() const { return params_; }
+  [[nodiscard]] const NeighbourSearch& search() const { return search_; }
+  [[nodiscard]] int32_t fluid_count() const;
+  [[nodiscard]] const std::vector<RigidBody>& bodies() const { return bodies_; }
+  [[nodiscard]] double support_radius() const { return kernel_.h; }
+
+ private:
+  void stage(int which);  // 0 = predictor, 1 = corrector
+  void pass_boundary_kinematics();
+  void pass_volumes();
+  void pass_renormalisation();
+  void pass_velocity_gradient();
+  void pass_velocity_laplacian();
+  void pass_boundary_pressure();
+  void pass_pressure_gradient();
+  void pass_pressure_second_derivatives();
+  void pass_rates();
+  void pass_body_forces();
+  void stage_update(int which);
+  void advect_and_shift();
+  void compute_time_step();
+  void check_state() const;
+  [[nodiscard]] kernels::PairContext pair_context() const;
+
+  FluidParameters params_;
+  SearchDomain domain_;
+  kernels::WendlandQuintic kernel_;
+  ParticleStore store_;
+  CoreFields f_;
+  NeighbourSearch search_;
+  std::vector<WallMotion> walls_;
+  std::vector<RigidBody> bodies_;
+  std::vector<ContactPlane> contact_planes_;
+  FieldId<double> ref_x_, ref_y_, ref_nx_, ref_ny_;     // body particles: body-frame position and normal
+
+  // Scratch fields (recomputed inside a step).
+  FieldId<double> volume_, bxx_, bxy_, byy_, bhxx_, bhxy_, bhyy_;
+  FieldId<uint8_t> renorm_flags_;
+  FieldId<double> dvx_dx_, dvx_dy_, dvy_dx_, dvy_dy_;   // <grad V>, (grad V)_ab = d V_b / d x_a
+  FieldId<double> lap_vx_, lap_vy_;                     // <lap V>
+  FieldId<double> gx_, gy_;                             // G = <grad P / rho>
+  FieldId<double> div_grad_p_, div_g_;                  // eqs. 10 and 9
+  FieldId<double> ax_, ay_, drho_dt_;                   // rates
+  FieldId<double> vx_n_, vy_n_, rho_n_;                 // state n kept through the stages
+  FieldId<double> bax_, bay_;                           // boundary particle acceleration
+  FieldId<double> shift_x_, shift_y_;                   // eq. 30 displacement
+
+  double time_ = 0;
+  double dt_ = 0;
+  double min_pair_distance_ = 0;
+  int64_t steps_ = 0;
+  bool prepared_ = false;
+};
+
+}  // namespace ibsph

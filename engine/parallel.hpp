@@ -1,0 +1,47 @@
+#pragma once
+// The thin threading wrapper every pass runs under: OpenMP threads over contiguous chunks of
+// neighbour blocks with a static split, so a particle's sums are always done by one thread in
+// one order and results do not depend on the thread count.
+#include <algorithm>
+#include <cstdint>
+
+#include "kernels/neighbour_blocks.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace ibsph {
+
+template <class Fn>
+void for_each_block_range(int32_t n_blocks, Fn&& fn) {
+#pragma omp parallel
+  {
+#ifdef _OPENMP
+    const int32_t threads = omp_get_num_threads(), me = omp_get_thread_num();
+#else
+    const int32_t threads = 1, me = 0;
+#endif
+    const int32_t chunk = (n_blocks + threads - 1) / threads;
+    const int32_t begin = std::min(n_blocks, me * chunk), end = std::min(n_blocks, begin + chunk);
+    if (begin < end) fn(kernels::BlockRange{begin, end});
+  }
+}
+
+inline int max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+inline void set_threads(int n) {
+#ifdef _OPENMP
+  if (n > 0) omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
+}
+
+}  // namespace ibsph

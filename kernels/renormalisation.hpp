@@ -1,0 +1,241 @@
+#pragma once
+// Renormalisation tensors of the consistent SPH operators (paper eqs. 5 and 7; DESIGN 3.2, 3.3,
+// 3.12), and the pieces every operator pass shares (inputs, field views, the block pair loop).
+//
+//   B_i  = -[ sum_j omega_j r_ij (x) grad W_ij ]^-1                               (eq. 5)
+//   Bh_i solves Bh_i : M_i = -I, M_abcd = Q_abcd + T1_abg B_gh T2_hcd               (eq. 7)
+//        Q  = sum_j omega_j r W' e e e e,   T1 = sum_j omega_j W' e e e,
+//        T2 = sum_j omega_j r^2 W' e e e    (r = |r_ij|, e = r_ij / r, W' = dW/dr).
+//
+// With F = W'/r (kernels/wendland.hpp), grad W = F r_ij, and every sum is a polynomial in the
+// components of r_ij with weight omega F (A, T2) or omega F / r^2 (Q, T1):
+//   A_ab    = sum omega F x_a x_b,            T2_hcd = sum omega F x_h x_c x_d,
+//   T1_abg  = sum omega F x_a x_b x_g / r^2,  Q_abcd = sum omega F x_a x_b x_c x_d / r^2,
+// so no square root or division enters the sums except 1/r^2, which is masked to 0 for the
+// self/padding pairs (r = 0) branch-free. All four tensors are fully symmetric, so 3 + 4 + 4 + 5
+// accumulators per particle.
+//
+// Eq. 7 for the symmetric unknowns (Bh_xx, Bh_xy, Bh_yy) is a 3x3 linear system per particle,
+//   Bh_xx M_xxcd + 2 Bh_xy M_xycd + Bh_yy M_yycd = -delta_cd,   cd in {xx, xy, yy},
+// solved in closed form (cofactors). Derivation of M (why the Laplacian is then exact for
+// quadratics): for u = u_i + g.(x - x_i) + (1/2) H:(x - x_i)(x - x_i), eq. 4 gives
+// <grad u>_i = g + (1/2) B.T2:H; inserting into eq. 6 the sum becomes -(Q + T1.B.T2):H, and
+// Bh:M = -I turns it into tr H.
+//
+// Flags and fallbacks (one uint8 per particle, bits of `renormalisation_flags`):
+//   * b_singular: A is singular or ill-conditioned, i.e. the neighbours span fewer than two
+//     independent directions: cond_2(A) = l_max / l_min >= b_max_condition, tested without a
+//     division as 4 det A <= r (tr A)^2 with r = 4 K / (1 + K)^2 (4 det / tr^2 = 4 k / (1 + k)^2
+//     for A's eigenvalues, 1 for an isotropic support, -> 0 when one direction is missing; NaN
+//     fails the test). Then B = -(2 / tr A) I, the isotropic tensor with the same trace as the
+//     exact -A^-1 on a full support; B = 0 when tr A >= 0 (no neighbour inside the support), so
+//     gradients are 0 there.
+//   * bh_fallback: the eq. 7 system K is ill-conditioned, kappa_inf = |K|_inf |K^-1|_inf >=
+//     bh_max_condition (also when det K = 0 or anything is not finite), or, only if
+//     bh_require_positive is set, the solved Bh is not positive definite. Then Bh = b I with
+//     b = -2 / M_aacc (the trace of eq. 7; DESIGN 3.12: the Taylor-Green blow-up traced to this
+//     system). [choice] M_aacc is capped at Q_aacc / 2 = tr A / 2 (Q_aacc = sum omega F r^2 =
+//     tr A < 0): b = -2 / min(M_aacc, tr A / 2), so b is at most twice the uncorrected isotropic
+//     value -2 / tr A, and b = 0 only without neighbours. Why: M_aacc = Q_aacc + T1_aag B_gh
+//     T2_hcc, and where eq. 7 is ill-conditioned the correction term can cancel Q_aacc: on the
+//     outermost row of a cloud -2 / M_aacc was measured up to 240, and M_aacc >= 0 (no
+//     positive b at all) in box corners; the cap acts on about 40 % of that row (b then 1.7-6).
+//     In the interior and on the rows next to a wall -2 / M_aacc is 0.85-1.4 and the cap was
+//     never seen to act, so there this is the DESIGN 3.12 fallback as written.
+//   * bh_indefinite: diagnostic only, the exact-path Bh is not positive definite (set whether or
+//     not bh_require_positive makes it a fallback).
+// Neither fallback divides by zero, so it never produces a NaN or an infinity.
+// Thresholds (measured by tests/test_operators.cpp and reported there): on jittered lattices
+// (+-0.25 dx, volumes +-10 %) kappa_inf is about 5-8 in the interior and on every row but the
+// outermost of a cut support (a wall row, a corner, next to a layer of wall particles); on the
+// outermost row of a particle cloud (where the wall particles sit) it is about 1e2 to 3e4 and
+// the exact-path Bh is indefinite for nearly every particle (eigenvalues down to about -2e4):
+// exact for quadratics there, but anti-diffusive for anything else (this matches DESIGN 3.12's
+// finding that the one-sided Laplacian at boundary particles was unstable). The default 1e3
+// leaves every fluid row next to a wall on the exact path with a margin of about 100 and sends
+// the worst outermost-row (and clustered) particles to the isotropic fallback;
+// bh_require_positive = true sends every indefinite Bh there too.
+#include <cstdint>
+#include <span>
+#include <type_traits>
+
+// simd.hpp first: neighbour_blocks.hpp uses xsimd::round without including xsimd itself.
+#include "kernels/simd.hpp"
+#include "kernels/neighbour_blocks.hpp"
+#include "kernels/wendland.hpp"
+
+namespace ibsph::kernels {
+
+// Which implementation of a pass runs: the xsimd loop (production) or the plain scalar loop over
+// the same blocks in the same order (the tests' reference).
+enum class LoopKind : uint8_t { simd, scalar };
+
+// The inputs every pair pass reads.
+struct PairContext {
+  NeighbourBlocksView blocks;
+  PeriodicBox box;
+  WendlandQuintic kernel;
+  std::span<const double> x, y;    // positions [m], padded arrays
+  std::span<const double> volume;  // omega_j = m_j / rho_j [m^2], computed by the caller
+};
+
+// Views of per-particle fields. T = double for outputs, const double for inputs; a mutable view
+// converts to the const one.
+template <class T>
+struct VectorSpans {
+  std::span<T> x, y;
+  operator VectorSpans<const T>() const requires(!std::is_const_v<T>) { return {x, y}; }
+};
+template <class T>
+struct SymTensorSpans {  // symmetric 2x2 tensor
+  std::span<T> xx, xy, yy;
+  operator SymTensorSpans<const T>() const requires(!std::is_const_v<T>) { return {xx, xy, yy}; }
+};
+template <class T>
+struct VectorGradientSpans {  // (grad u)_ab = d u_b / d x_a, stored by name
+  std::span<T> dux_dx, dux_dy, duy_dx, duy_dy;
+  operator VectorGradientSpans<const T>() const requires(!std::is_const_v<T>) {
+    return {dux_dx, dux_dy, duy_dx, duy_dy};
+  }
+};
+
+namespace renormalisation_flags {
+inline constexpr uint8_t b_singular = 1;     // B from the isotropic fallback
+inline constexpr uint8_t bh_fallback = 2;    // Bh from the isotropic fallback
+inline constexpr uint8_t bh_indefinite = 4;  // diagnostic: eq. 7 solution not positive definite
+}  // namespace renormalisation_flags
+
+struct RenormalisationParams {
+  double b_max_condition = 1e3;      // B fallback when cond_2(A) >= this (A symmetric 2x2)
+  double bh_max_condition = 1e3;     // Bh fallback when kappa_inf of the eq. 7 system >= this
+  bool bh_require_positive = false;  // also fall back when the eq. 7 Bh is not positive definite
+};
+
+struct RenormalisationOut {
+  SymTensorSpans<double> b;   // B_i (eq. 5)
+  SymTensorSpans<double> bh;  // Bh_i (eq. 7)
+  std::span<uint8_t> flags;   // renormalisation_flags bits
+};
+
+// B and Bh for the particles of the blocks in `range`.
+void renormalisation(const PairContext& ctx, const RenormalisationOut& out, BlockRange range,
+                     const RenormalisationParams& params = {}, LoopKind loop = LoopKind::simd);
+
+// ---------------------------------------------------------------------------------------------
+// Shared machinery of the operator passes (renormalisation.cpp, derivatives.cpp). Not API.
+namespace detail {
+
+using xsimd::select;
+inline double select(bool c, double a, double b) { return c ? a : b; }
+inline bool both(bool a, bool b) { return a && b; }
+inline batch_bool_d both(const batch_bool_d& a, const batch_bool_d& b) { return a & b; }
+
+template <class T>
+inline T load(const double* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    return *p;
+  } else {
+    return T::load_unaligned(p);
+  }
+}
+inline void store(double* p, double v) { *p = v; }
+inline void store(double* p, const batch_d& v) { v.store_unaligned(p); }
+
+// The j index of a pair: one int (scalar loop) or a batch of widened indices (SIMD loop).
+struct LaneIndex {
+  int32_t j;
+  double operator()(const double* base) const { return base[j]; }
+};
+struct BatchIndex {
+  batch_i64 j;
+  batch_d operator()(const double* base) const { return batch_d::gather(base, j); }
+};
+
+// One row of a block (simd_width consecutive int32 indices) widened once for all the gathers of
+// the row (kernels::gather widens per call).
+template <std::size_t W = simd_width>
+inline BatchIndex load_index(const int32_t* row) {
+#if defined(__AVX512F__)
+  if constexpr (W == 8) {
+    return {batch_i64(_mm512_cvtepi32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row))))};
+  }
+#endif
+#if defined(__AVX2__)
+  if constexpr (W == 4) {
+    return {batch_i64(_mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row))))};
+  }
+#endif
+  alignas(64) int64_t wide[W];
+  for (std::size_t l = 0; l < W; ++l) wide[l] = row[l];
+  return {batch_i64::load_aligned(wide)};
+}
+
+// Raw pointers of the geometry every pair needs.
+struct Geometry {
+  const double* x;
+  const double* y;
+  const double* volume;
+  PeriodicBox box;
+  WendlandQuintic kernel;
+  explicit Geometry(const PairContext& c)
+      : x(c.x.data()), y(c.y.data()), volume(c.volume.data()), box(c.box), kernel(c.kernel) {}
+};
+
+// r_ij = r_i - r_j (minimum image), r^2, and omega_j F(r_ij).
+template <class T>
+struct Pair {
+  T dx, dy, r2, w;
+};
+template <class T, class J>
+inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const J& j) {
+  using std::sqrt;
+  using xsimd::sqrt;
+  Pair<T> p;
+  p.dx = xi - j(g.x);
+  p.dy = yi - j(g.y);
+  g.box.minimum_image(p.dx, p.dy);
+  p.r2 = p.dx * p.dx + p.dy * p.dy;
+  p.w = j(g.volume) * g.kernel.derivative_over_r(sqrt(p.r2));
+  return p;
+}
+// 1 / r^2, 0 for the self/padding pairs (r = 0).
+template <class T>
+inline T inv_r2_masked(const T& r2) {
+  return select(r2 > T(0.0), T(1.0) / r2, T(0.0));
+}
+
+// The block pair loop. A pass provides
+//   template <class T> struct Acc;                        i-values and accumulators
+//   template <class T> Acc<T> start(int32_t i) const;     load the i-fields of lanes i.. (T wide)
+//   template <class T, class J> void pair(Acc<T>&, const J&) const;
+//   template <class T> void finish(const Acc<T>&, int32_t i) const;  write the outputs
+// SIMD: each SIMD lane is one particle of the block, rows are walked in order and the j-fields
+// gathered; with AVX-512 one batch covers the block, with AVX2 two. Scalar: the same rows in the
+// same order, one particle at a time, so both give the same sums up to FMA contraction.
+template <class Pass>
+inline void run_blocks(const Pass& pass, const NeighbourBlocksView& nb, BlockRange range, LoopKind loop) {
+  if (loop == LoopKind::simd) {
+    for (int32_t b = range.begin; b < range.end; ++b) {
+      const int64_t rows = nb.rows(b);
+      for (int lane0 = 0; lane0 < block_lanes; lane0 += int(simd_width)) {
+        const int32_t i0 = b * block_lanes + lane0;
+        auto acc = pass.template start<batch_d>(i0);
+        for (int64_t k = 0; k < rows; ++k) pass.pair(acc, load_index(nb.row(b, k) + lane0));
+        pass.finish(acc, i0);
+      }
+    }
+  } else {
+    for (int32_t b = range.begin; b < range.end; ++b) {
+      const int64_t rows = nb.rows(b);
+      for (int lane = 0; lane < block_lanes; ++lane) {
+        const int32_t i = b * block_lanes + lane;
+        auto acc = pass.template start<double>(i);
+        for (int64_t k = 0; k < rows; ++k) pass.pair(acc, LaneIndex{nb.row(b, k)[lane]});
+        pass.finish(acc, i);
+      }
+    }
+  }
+}
+
+}  // namespace detail
+}  // namespace ibsph::kernels

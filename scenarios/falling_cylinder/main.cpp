@@ -1,0 +1,117 @@
+// Falling cylinder in a closed channel: the paper's section 6.2 benchmark (Glowinski, Pan, Hesla,
+// Joseph & Periaux 2001). A cylinder of density rho_s starts at rest and falls under gravity in a
+// closed box of fluid at rest; its fall velocity is compared with the reference in
+// reference/falling_cylinder_glowinski2001_v.csv.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "engine/fluid_simulation.hpp"
+#include "engine/run_driver.hpp"
+#include "scenarios/common/scenario_cli.hpp"
+
+using namespace ibsph;
+
+int main(int argc, char** argv) {
+  // ---- geometry [m] and physical constants (SI), the paper's values ------------------------
+  double width = 0.02, height = 0.06;   // box, walls on all four sides
+  double radius = 0.00125;              // cylinder radius R
+  double start_x = 0.01, start_y = 0.04;  // initial centre
+  double rho_f = 1000, rho_s = 1250;    // fluid and solid densities [kg/m^3]
+  double mu = 0.01;                     // dynamic viscosity [Pa s]
+  double g = 9.81;                      // gravity, downwards [m/s^2]
+  // ---- numerics (paper section 6.2; DESIGN 4) ----------------------------------------------
+  double dx = 1e-4;    // initial particle spacing dx0 [m]
+  double c = 1.0;      // speed of sound [m/s]
+  double beta = 0.02;  // shifting coefficient (eq. 30)
+  double alpha = 0.5;  // time-step factor (eq. 29)
+  double contact_range_dx = 2.0;   // body-wall contact range [dx0]
+  double contact_weights = 10.0;   // contact force at touching, in net weights (M - rho_f A) g
+
+  CLI::App app{"Falling cylinder in a closed channel (Hashemi, Fatehi & Manzari, section 6.2)"};
+  scenario::CommonOptions common;
+  scenario::add_common_options(app, common, 0.8, 1e-3, 0.1, "falling_cylinder_out");
+  app.add_option("--dx", dx, "initial particle spacing dx0 [m]")->capture_default_str();
+  app.add_option("--c", c, "speed of sound [m/s]")->capture_default_str();
+  app.add_option("--beta", beta, "particle shifting coefficient of eq. 30 [-]")->capture_default_str();
+  app.add_option("--alpha", alpha, "time-step factor of eq. 29 [-]")->capture_default_str();
+  app.add_option("--mu", mu, "dynamic viscosity [Pa s]")->capture_default_str();
+  app.add_option("--rho-f", rho_f, "fluid density [kg/m^3]")->capture_default_str();
+  app.add_option("--rho-s", rho_s, "cylinder density [kg/m^3]")->capture_default_str();
+  app.add_option("--radius", radius, "cylinder radius [m]")->capture_default_str();
+  app.add_option("--width", width, "box width [m]")->capture_default_str();
+  app.add_option("--height", height, "box height [m]")->capture_default_str();
+  app.add_option("--start-x", start_x, "initial centre x [m]")->capture_default_str();
+  app.add_option("--start-y", start_y, "initial centre y [m]")->capture_default_str();
+  app.add_option("--g", g, "gravity, acting downwards on the body as net weight [m/s^2]")->capture_default_str();
+  app.add_option("--contact-range", contact_range_dx, "body-wall contact range [dx0]")->capture_default_str();
+  app.add_option("--contact-force", contact_weights, "body-wall contact force at touching [net weights]")
+      ->capture_default_str();
+
+  return scenario::guarded_main(app, argc, argv, [&] {
+    scenario::validate_common(common);
+    if (!(width > 0) || !(height > 0)) throw std::invalid_argument("--width/--height: the box must have a positive size");
+    if (!(dx > 0)) throw std::invalid_argument("--dx " + std::to_string(dx) + ": must be positive");
+    if (radius / dx < 4) {
+      throw std::invalid_argument("--dx " + std::to_string(dx) + ": only " + std::to_string(radius / dx) +
+                                  " particles per radius; at least 4 are needed");
+    }
+    if (start_x - radius <= 0 || start_x + radius >= width || start_y - radius <= 0 || start_y + radius >= height) {
+      throw std::invalid_argument("--start-x/--start-y (" + std::to_string(start_x) + ", " + std::to_string(start_y) +
+                                  ") m: the cylinder must lie inside the box, clear of the walls");
+    }
+    prepare_output_folder(common.run);
+    set_threads(common.threads);
+
+    // ---- the fluid ---------------------------------------------------------------------------
+    FluidParameters p;
+    p.dx0 = dx;
+    p.rho0 = rho_f;
+    p.mu = mu;
+    p.c = c;
+    p.alpha = alpha;
+    p.beta = beta;
+    p.gravity = {0, -g};  // on the body only, as net weight (DESIGN 3.5)
+    const double area = M_PI * radius * radius;
+    const double net_weight = std::abs(rho_s - rho_f) * area * g;
+    p.contact = {contact_range_dx * dx, contact_weights * net_weight};
+    FluidSimulation sim(p, SearchDomain{-dx, width + dx, -dx, height + dx, false, false});
+
+    // ---- walls: one layer of boundary particles on each side, corners on the horizontal walls --
+    const int32_t wall = sim.add_wall({});
+    sim.add_wall_segment(wall, {0, 0}, {width, 0}, {0, 1});
+    sim.add_wall_segment(wall, {0, height}, {width, height}, {0, -1});
+    sim.add_wall_segment(wall, {0, dx}, {0, height - dx}, {1, 0});
+    sim.add_wall_segment(wall, {width, dx}, {width, height - dx}, {-1, 0});
+    sim.add_contact_plane({{0, 0}, {0, 1}});
+    sim.add_contact_plane({{0, height}, {0, -1}});
+    sim.add_contact_plane({{0, 0}, {1, 0}});
+    sim.add_contact_plane({{width, 0}, {-1, 0}});
+
+    // ---- the body, at rest ---------------------------------------------------------------------
+    sim.add_body(std::make_shared<Circle>(radius), rho_s, BodyState{{start_x, start_y}});
+
+    // ---- fluid at rest on the lattice, outside the body (DESIGN 3.11) ----------------------
+    const auto nx = std::lround(width / dx), ny = std::lround(height / dx);
+    for (long a = 1; a < nx; ++a)
+      for (long b = 1; b < ny; ++b) {
+        const Vec2 q{double(a) * dx, double(b) * dx};
+        if (!sim.inside_any_body(q, 0.5 * dx)) sim.add_fluid_particle(q);
+      }
+
+    // ---- the run ----------------------------------------------------------------------------
+    const nlohmann::json parameters{
+        {"scenario", "falling_cylinder"}, {"method", common.method}, {"width_m", width},     {"height_m", height},
+        {"radius_m", radius},             {"start_x_m", start_x},     {"start_y_m", start_y}, {"rho_f_kg_m3", rho_f},
+        {"rho_s_kg_m3", rho_s},           {"mu_Pa_s", mu},            {"g_m_s2", g},          {"dx_m", dx},
+        {"c_m_s", c},                     {"beta", beta},             {"alpha", alpha},
+        {"contact_range_m", p.contact.range}, {"contact_force_N_m", p.contact.force_scale},
+        {"t_end_s", common.run.t_end},    {"output_interval_s", common.run.output_interval},
+        {"snapshot_interval_s", common.run.snapshot_interval}};
+    const int status = run_to_end(sim, common.run, parameters);
+    if (status == 0 && !common.run.quiet) {
+      std::fprintf(stderr, "wrote %s (bodies.npy, snapshots/, run.json)\n", common.run.out.c_str());
+    }
+    return status;
+  });
+}
