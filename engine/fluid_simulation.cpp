@@ -257,7 +257,7 @@ void FluidSimulation::compute_time_step() {
   const auto vy = store_[f_.vy];
   double vmax2 = 0;
   const int32_t n = store_.size();
-#pragma omp parallel for schedule(static) reduction(max : vmax2)
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) vmax2 = std::max(vmax2, vx[i] * vx[i] + vy[i] * vy[i]);
   const double umax = params_.c + std::sqrt(vmax2);
   double dt = dmin / umax;  // eq. 29, acoustic limit
@@ -339,7 +339,7 @@ void FluidSimulation::pass_volumes() {
   const auto m = store_[f_.mass];
   const auto rho = store_[f_.rho];
   auto volume = store_[volume_];
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) volume[i] = m[i] / rho[i];  // omega = m / rho
 }
 
@@ -427,7 +427,7 @@ void FluidSimulation::pass_rates() {
   const auto dxx = store_[dvx_dx_], dyy = store_[dvy_dy_], dg = store_[div_g_], dgp = store_[div_grad_p_];
   auto ax = store_[ax_], ay = store_[ay_], drho = store_[drho_dt_];
   const double mu = params_.mu, bx = params_.body_force.x, by = params_.body_force.y, dt = dt_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (!is_fluid(kind[i])) {
       ax[i] = ay[i] = drho[i] = 0;
@@ -448,7 +448,7 @@ void FluidSimulation::stage_update(int which) {
   auto vxn = store_[vx_n_], vyn = store_[vy_n_], rhon = store_[rho_n_];
   const auto ax = store_[ax_], ay = store_[ay_], drho = store_[drho_dt_];
   const double dt = dt_, c2 = params_.c * params_.c, rho0 = params_.rho0, p0 = params_.p0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (!is_fluid(kind[i])) continue;
     if (which == 0) {
@@ -507,7 +507,7 @@ void FluidSimulation::advect_and_shift() {
     if (box.ly > 0) y[i] -= box.ly * std::floor((y[i] - domain_.y_min) * box.inv_ly);
   };
   double vmax2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : vmax2)
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (!is_fluid(kind[i])) continue;
     x[i] += dt * vx[i];  // eq. 28
@@ -523,7 +523,7 @@ void FluidSimulation::advect_and_shift() {
     for_each_block_range(ctx.blocks.n_blocks(),
                          [&](kernels::BlockRange r) { kernels::shifting_displacement(ctx, in, dr, r); });
     const auto sx = store_[shift_x_], sy = store_[shift_y_];
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
     for (int32_t i = 0; i < n; ++i) {
       x[i] += sx[i];
       y[i] += sy[i];

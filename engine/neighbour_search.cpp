@@ -169,7 +169,7 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
     }
   };
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n_blocks >= 256)
   for (int32_t b = 0; b < n_blocks; ++b) {
     for (int32_t l = 0; l < lanes; ++l) {
       const int32_t i = b * lanes + l;
@@ -190,7 +190,7 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
   pairs_ = pairs;
   neighbour_.resize(std::size_t(block_begin_.back()));
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n_blocks >= 256)
   for (int32_t b = 0; b < n_blocks; ++b) {
     const int64_t rows = (block_begin_[std::size_t(b) + 1] - block_begin_[std::size_t(b)]) / lanes;
     int32_t* base = neighbour_.data() + block_begin_[std::size_t(b)];

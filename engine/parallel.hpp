@@ -13,9 +13,14 @@
 
 namespace ibsph {
 
+// Below this many blocks (a few thousand particles) a pass runs on one thread: a parallel
+// region costs a few microseconds, and on a loaded machine one descheduled thread stalls the
+// barrier, which made small cases (the channel tests) ten times slower with two threads.
+inline constexpr int32_t min_blocks_per_parallel_pass = 256;
+
 template <class Fn>
 void for_each_block_range(int32_t n_blocks, Fn&& fn) {
-#pragma omp parallel
+#pragma omp parallel if (n_blocks >= min_blocks_per_parallel_pass)
   {
 #ifdef _OPENMP
     const int32_t threads = omp_get_num_threads(), me = omp_get_thread_num();
@@ -27,6 +32,9 @@ void for_each_block_range(int32_t n_blocks, Fn&& fn) {
     if (begin < end) fn(kernels::BlockRange{begin, end});
   }
 }
+
+// The same threshold for loops over particles.
+inline constexpr int32_t min_particles_per_parallel_loop = min_blocks_per_parallel_pass * kernels::block_lanes;
 
 inline int max_threads() {
 #ifdef _OPENMP

@@ -236,14 +236,17 @@ ChannelRun run_couette(int n_across) {
 }
 
 // The channel bounds shared by Poiseuille and Couette.
-// * 2 % of the peak speed at N = 25: issue 4's bound (the NumPy prototype of DESIGN 3.12 measured
-//   below 0.1 % at N = 20, so the bound is loose for a correct solver).
+// * 2 % of the peak speed at N = 25: issue 4's bound. Measured (this solver, Release): max error
+//   over the four times 6.8e-4 (Poiseuille) and 1.3e-3 (Couette) at N = 25, 1.7e-4 and 3.4e-4 at
+//   N = 50, 4.4e-5 and 8.5e-5 at N = 100 ([.flows-fine]): second order (observed 1.96-1.98), in
+//   line with the DESIGN 3.12 prototype (below 0.1 % at N = 20).
 // * the error must fall when the resolution doubles (issue 4): compared on the maximum over all
-//   output times, which the early start-up (largest gradients) dominates.
-// * |v| / scale: the flow is parallel and the lattice is symmetric in x, so v is only numerical
-//   noise; 1e-3 of the peak speed is a bound 20x below the u bound, kept loose because the walls
-//   of a periodic lattice leave v at round-off in theory and the bound only needs to catch a
-//   spurious cross-flow.
+//   output times, which the early start-up (largest gradients, t <= 0.11 s) dominates; at steady
+//   state both errors are below 1e-6 and say nothing about the discretisation.
+// * |v| / scale: the flow is parallel and every lattice row is uniform in x, so v is numerical
+//   noise only (measured at most 2.7e-6 at t = 1 s, N = 25; it grows slowly with time as the rows
+//   slide past each other, 2e-5 at t = 6 s in a longer probe run). 1e-3 is 20x below the u bound:
+//   it catches a spurious cross-flow, not round-off.
 constexpr double channel_error_bound = 0.02;
 constexpr double channel_v_bound = 1e-3;
 
@@ -376,7 +379,9 @@ TEST_CASE("flows: Couette start-up matches the series solution, converging with 
 TEST_CASE("flows: Taylor-Green vortex kinetic energy decays at the viscous rate", "[flows]") {
   const TaylorGreenResult r = run_taylor_green(TaylorGreenCase{});
   // Both 2 % bounds are issue 4's; the DESIGN 3.12 prototype measured a 1.6 % rate error with
-  // beta = 0.05 at this resolution.
+  // beta = 0.05 at this resolution. Measured here: rate error 1.29 %, KE(t_e) error 1.02 % at
+  // 50 x 50; 0.28 % and 0.16 % at 100 x 100 ([.flows-fine]), so the error is discretisation
+  // (about second order), and the margin at 50 x 50 is only 1.5x.
   CHECK(r.rate_error < 0.02);
   CHECK(r.ke_ratio_error < 0.02);
   CHECK(r.max_mass_change <= mass_tolerance);
@@ -446,7 +451,8 @@ TEST_CASE("flows: fluid at rest in a closed box with a background pressure stays
   std::fflush(stdout);
   // 1e-10 m/s: issue 4's bound. A uniform pressure and zero velocity are an exact steady state of
   // the discrete equations (the renormalised operators are exact on constants), so only round-off
-  // of the pressure P0 ~ 1e2 Pa can move the fluid.
+  // of the pressure P0 ~ 1e2 Pa can move the fluid: measured 1.2e-15 m/s after 1000 steps (wall
+  // pressures within 4e-14 Pa of P0, fluid pressure and density exactly unchanged).
   CHECK(max_speed < 1e-10);
   CHECK(sim.monitor().max_speed < 1e-10);
   CHECK(max_mass_change <= mass_tolerance);

@@ -1,0 +1,87 @@
+// Rigid bodies with the direct boundary treatment (issue 5): shape properties, contact force,
+// and a body at rest in fluid at rest staying at rest.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include <catch2/catch.hpp>
+
+#include "engine/fluid_simulation.hpp"
+#include "engine/rigid_body.hpp"
+
+using namespace ibsph;
+
+TEST_CASE("circle: mass properties and surface samples", "[bodies]") {
+  const double r = 0.00125, dx = 1e-4;
+  const Circle c(r);
+  REQUIRE(c.area() == Approx(std::numbers::pi * r * r).epsilon(1e-15));
+  REQUIRE(c.polar_moment_of_area() == Approx(0.5 * std::numbers::pi * r * r * r * r).epsilon(1e-15));
+  REQUIRE(c.signed_distance({r, 0}) == Approx(0).margin(1e-18));
+  REQUIRE(c.signed_distance({0, 0}) == Approx(-r));
+  const auto s = c.surface(dx);
+  REQUIRE(s.points.size() == std::size_t(std::lround(2 * std::numbers::pi * r / dx)));  // DESIGN 3.11
+  double length = 0;
+  Vec2 normal_sum{};
+  for (std::size_t k = 0; k < s.points.size(); ++k) {
+    REQUIRE(norm(s.points[k]) == Approx(r).epsilon(1e-14));
+    REQUIRE(norm(s.normals[k]) == Approx(1).epsilon(1e-14));
+    REQUIRE(dot(s.normals[k], s.points[k]) == Approx(r).epsilon(1e-14));  // outward
+    length += s.arc_lengths[k];
+    normal_sum += s.arc_lengths[k] * s.normals[k];
+  }
+  REQUIRE(length == Approx(2 * std::numbers::pi * r).epsilon(1e-14));
+  REQUIRE(norm(normal_sum) < 1e-15);  // closed surface: integral of n dS = 0
+  REQUIRE_THROWS_WITH(Circle(-1.0), Catch::Contains("-1"));
+}
+
+TEST_CASE("body-wall contact force: zero beyond the range, repulsive and growing inside it", "[bodies]") {
+  RigidBody b;
+  b.shape = std::make_shared<Circle>(1.0);
+  b.density = 1;
+  const std::vector<ContactPlane> floor{{{0, 0}, {0, 1}}};
+  const ContactModel model{0.1, 5.0};
+  b.state.position = {0, 1.2};
+  REQUIRE(wall_contact_force(b, floor, model).y == 0);
+  b.state.position = {0, 1.05};
+  const double half = wall_contact_force(b, floor, model).y;
+  REQUIRE(half == Approx(5.0 * 0.25));
+  b.state.position = {0, 1.0};
+  REQUIRE(wall_contact_force(b, floor, model).y == Approx(5.0));
+  REQUIRE(wall_contact_force(b, floor, model).x == 0);
+}
+
+TEST_CASE("a body at rest in fluid at rest, without gravity, stays at rest", "[bodies]") {
+  // A closed box with a background pressure, so that the boundary pressures (eq. 13) and the
+  // surface force sums (eqs. 16-17) are exercised with non-zero values: the body's pressure
+  // force is -P0 sum n dS, zero up to round-off for a closed surface.
+  const double dx = 2.5e-4, side = 0.01, radius = 0.00125;
+  FluidParameters p;
+  p.dx0 = dx;
+  p.rho0 = 1000;
+  p.mu = 0.01;
+  p.c = 1;
+  p.p0 = 100;
+  p.beta = 0.02;
+  FluidSimulation sim(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
+  const int32_t wall = sim.add_wall({});
+  sim.add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
+  sim.add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
+  sim.add_wall_segment(wall, {0, dx}, {0, side - dx}, {1, 0});
+  sim.add_wall_segment(wall, {side, dx}, {side, side - dx}, {-1, 0});
+  sim.add_body(std::make_shared<Circle>(radius), 1000, BodyState{{0.5 * side, 0.5 * side}});
+  const auto n = std::lround(side / dx);
+  for (long a = 1; a < n; ++a)
+    for (long b = 1; b < n; ++b) {
+      const Vec2 q{double(a) * dx, double(b) * dx};
+      if (!sim.inside_any_body(q, 0.5 * dx)) sim.add_fluid_particle(q, {}, p.p0);
+    }
+  for (int k = 0; k < 500; ++k) sim.step();
+  const auto& body = sim.bodies()[0];
+  const double speed = norm(body.state.velocity);
+  std::printf("body at rest, 500 steps: |v| = %.3e m/s, |omega| = %.3e rad/s, max fluid |V| = %.3e m/s\n", speed,
+              std::abs(body.state.angular_velocity), sim.monitor().max_speed);
+  REQUIRE(speed < 1e-12);  // issue 5, item 5
+  REQUIRE(std::abs(body.state.angular_velocity) * radius < 1e-12);
+  REQUIRE(sim.monitor().max_speed < 1e-12);
+}
