@@ -242,14 +242,7 @@ void FluidSimulation::prepare_step() {
 }
 
 void FluidSimulation::compute_time_step() {
-  const auto ctx = pair_context();
-  const int32_t n_blocks = ctx.blocks.n_blocks();
-  double dmin = std::numeric_limits<double>::infinity();
-  for_each_block_range(n_blocks, [&](kernels::BlockRange r) {
-    const double d = kernels::min_pair_distance(ctx, r);  // min is exact: thread-count independent
-#pragma omp critical(ibsph_min_pair)
-    dmin = std::min(dmin, d);
-  });
+  double dmin = search_.min_pair_distance();
   if (!std::isfinite(dmin)) dmin = params_.dx0;  // no pairs at all: a lone particle
   min_pair_distance_ = dmin;
   // V_max over every particle (fluid, walls, bodies); max is exact on any thread count.

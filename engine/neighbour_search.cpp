@@ -1,12 +1,14 @@
 #include "engine/neighbour_search.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
 #include "engine/morton.hpp"
+#include "engine/parallel.hpp"
 
 namespace ibsph {
 
@@ -82,7 +84,9 @@ NeighbourSearch::NeighbourSearch(const SearchDomain& domain, double radius) : do
           if (std::find(adj.begin(), adj.begin() + count, r) == adj.begin() + count) adj[std::size_t(count++)] = r;
         }
       }
-      std::sort(adj.begin(), adj.begin() + count);  // ascending rank = ascending memory
+      // Ascending rank = ascending memory (insertion sort: at most 9 entries).
+      for (int a = 1; a < count; ++a)
+        for (int b = a; b > 0 && adj[std::size_t(b - 1)] > adj[std::size_t(b)]; --b) std::swap(adj[std::size_t(b - 1)], adj[std::size_t(b)]);
       adjacent_[std::size_t(rank_of_cell_[std::size_t(cy * nx_ + cx)])] = adj;
     }
   }
@@ -151,56 +155,82 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
   const int32_t n_blocks = (n + lanes - 1) / lanes;
   const double r2max = radius_ * radius_;
   n_particles_ = n;
-  neighbour_count_.assign(std::size_t(n_blocks) * lanes, 0);
   block_begin_.resize(std::size_t(n_blocks) + 1);
+  block_rows_.resize(std::size_t(n_blocks));
+  if (per_thread_.size() < std::size_t(max_threads())) per_thread_.resize(std::size_t(max_threads()));
 
-  // Visit every j != i within the radius, in a fixed order (adjacent cells by rank, then by
-  // slot), so the lists and every sum over them are the same on any thread count.
-  auto for_each_neighbour = [&](int32_t i, auto&& emit) {
-    const double xi = x[i], yi = y[i];
-    for (int32_t c : adjacent_[std::size_t(particle_cell_[std::size_t(i)])]) {
-      if (c < 0) break;
-      for (int32_t s = cell_begin_[std::size_t(c)]; s < cell_begin_[std::size_t(c) + 1]; ++s) {
-        const int32_t j = order_[std::size_t(s)];
-        double dx = xi - x[j], dy = yi - y[j];
-        box_.minimum_image(dx, dy);
-        if (j != i && dx * dx + dy * dy < r2max) emit(j);
+  // One sweep over the candidates: each thread lists a contiguous range of blocks into its own
+  // buffer (already in the block layout), then the buffers are concatenated. Candidates are
+  // visited in a fixed order (adjacent cells by rank, then by slot), so the lists, and every sum
+  // over them, are the same on any thread count.
+  const bool parallel = n_blocks >= 256;
+#pragma omp parallel if (parallel)
+  {
+#ifdef _OPENMP
+    const int32_t threads = omp_get_num_threads(), me = omp_get_thread_num();
+#else
+    const int32_t threads = 1, me = 0;
+#endif
+    const int32_t chunk = (n_blocks + threads - 1) / threads;
+    const int32_t b0 = std::min(n_blocks, me * chunk), b1 = std::min(n_blocks, b0 + chunk);
+    ThreadLists& mine = per_thread_[std::size_t(me)];
+    mine.entries.clear();
+    mine.first_block = b0;
+    mine.pairs = 0;
+    mine.min_r2 = std::numeric_limits<double>::infinity();
+    for (auto& lane : mine.lane) lane.clear();
+    for (int32_t b = b0; b < b1; ++b) {
+      std::size_t rows = 0;
+      for (int32_t l = 0; l < lanes; ++l) {
+        auto& list = mine.lane[std::size_t(l)];
+        list.clear();
+        const int32_t i = b * lanes + l;
+        if (i >= n) continue;
+        const double xi = x[i], yi = y[i];
+        for (int32_t c : adjacent_[std::size_t(particle_cell_[std::size_t(i)])]) {
+          if (c < 0) break;
+          for (int32_t slot = cell_begin_[std::size_t(c)]; slot < cell_begin_[std::size_t(c) + 1]; ++slot) {
+            const int32_t j = order_[std::size_t(slot)];
+            double dx = xi - x[j], dy = yi - y[j];
+            box_.minimum_image(dx, dy);
+            const double r2 = dx * dx + dy * dy;
+            if (j != i && r2 < r2max) {
+              list.push_back(j);
+              mine.min_r2 = std::min(mine.min_r2, r2);
+            }
+          }
+        }
+        rows = std::max(rows, list.size());
+        mine.pairs += int64_t(list.size());
       }
-    }
-  };
-
-#pragma omp parallel for schedule(static) if (n_blocks >= 256)
-  for (int32_t b = 0; b < n_blocks; ++b) {
-    for (int32_t l = 0; l < lanes; ++l) {
-      const int32_t i = b * lanes + l;
-      if (i >= n) break;
-      int32_t count = 0;
-      for_each_neighbour(i, [&](int32_t) { ++count; });
-      neighbour_count_[std::size_t(i)] = count;
+      block_rows_[std::size_t(b)] = int32_t(rows);
+      const std::size_t base = mine.entries.size();
+      mine.entries.resize(base + rows * lanes);
+      for (int32_t l = 0; l < lanes; ++l) {
+        const auto& list = mine.lane[std::size_t(l)];
+        const int32_t self = b * lanes + l;  // padding: the self pair, masked by r = 0
+        for (std::size_t k = 0; k < rows; ++k) mine.entries[base + k * lanes + std::size_t(l)] = k < list.size() ? list[k] : self;
+      }
     }
   }
   block_begin_[0] = 0;
-  int64_t pairs = 0;
-  for (int32_t b = 0; b < n_blocks; ++b) {
-    int32_t rows = 0;
-    for (int32_t l = 0; l < lanes; ++l) rows = std::max(rows, neighbour_count_[std::size_t(b * lanes + l)]);
-    block_begin_[std::size_t(b) + 1] = block_begin_[std::size_t(b)] + int64_t(rows) * lanes;
-  }
-  for (int32_t i = 0; i < n; ++i) pairs += neighbour_count_[std::size_t(i)];
-  pairs_ = pairs;
+  for (int32_t b = 0; b < n_blocks; ++b)
+    block_begin_[std::size_t(b) + 1] = block_begin_[std::size_t(b)] + int64_t(block_rows_[std::size_t(b)]) * lanes;
   neighbour_.resize(std::size_t(block_begin_.back()));
-
-#pragma omp parallel for schedule(static) if (n_blocks >= 256)
-  for (int32_t b = 0; b < n_blocks; ++b) {
-    const int64_t rows = (block_begin_[std::size_t(b) + 1] - block_begin_[std::size_t(b)]) / lanes;
-    int32_t* base = neighbour_.data() + block_begin_[std::size_t(b)];
-    for (int32_t l = 0; l < lanes; ++l) {
-      const int32_t i = b * lanes + l;
-      int64_t k = 0;
-      if (i < n) for_each_neighbour(i, [&](int32_t j) { base[k++ * lanes + l] = j; });
-      for (; k < rows; ++k) base[k * lanes + l] = i;  // self padding (masked by r = 0)
-    }
+  pairs_ = 0;
+  double min_r2 = std::numeric_limits<double>::infinity();
+  for (const auto& t : per_thread_) {
+    if (t.entries.empty()) continue;
+    std::copy(t.entries.begin(), t.entries.end(), neighbour_.begin() + block_begin_[std::size_t(t.first_block)]);
   }
+  for (auto& t : per_thread_) {
+    pairs_ += t.pairs;
+    min_r2 = std::min(min_r2, t.min_r2);
+    t.pairs = 0;
+    t.min_r2 = std::numeric_limits<double>::infinity();
+    t.entries.clear();
+  }
+  min_pair_distance_ = std::sqrt(min_r2);
 }
 
 kernels::NeighbourBlocksView NeighbourSearch::blocks() const {

@@ -49,6 +49,8 @@ class NeighbourSearch {
   // Total stored entries including padding, and real pairs.
   [[nodiscard]] int64_t entries() const { return block_begin_.empty() ? 0 : block_begin_.back(); }
   [[nodiscard]] int64_t pairs() const { return pairs_; }
+  // Smallest |r_ij| over the listed pairs (infinity without pairs), for the time step (eq. 29).
+  [[nodiscard]] double min_pair_distance() const { return min_pair_distance_; }
 
  private:
   static constexpr int32_t sub_cells_per_cell = 16;
@@ -69,10 +71,19 @@ class NeighbourSearch {
   std::vector<int32_t> bucket_begin_;                     // counting-sort offsets
   std::vector<int32_t> cell_begin_;                       // per cell rank, n_cells + 1
   std::vector<int32_t> order_;                            // sort permutation (old index per new slot)
-  std::vector<int32_t> neighbour_count_;                  // per particle
+  std::vector<int32_t> block_rows_;                       // per block
+  struct ThreadLists {                                    // one thread's share of a build
+    std::array<std::vector<int32_t>, kernels::block_lanes> lane;
+    std::vector<int32_t> entries;
+    int32_t first_block = 0;
+    int64_t pairs = 0;
+    double min_r2 = 0;
+  };
+  std::vector<ThreadLists> per_thread_;
   std::vector<int64_t> block_begin_;
   aligned_vector<int32_t> neighbour_;
   int64_t pairs_ = 0;
+  double min_pair_distance_ = 0;
   int32_t n_particles_ = 0;
 };
 

@@ -64,26 +64,4 @@ void shifting_displacement(const PairContext& ctx, const ShiftingIn& in, VectorO
   }
 }
 
-double min_pair_distance(const PairContext& ctx, BlockRange range) {
-  const auto& nb = ctx.blocks;
-  const double h2 = ctx.kernel.h * ctx.kernel.h;
-  double best = std::numeric_limits<double>::infinity();
-  for (int32_t b = range.begin; b < range.end; ++b) {
-    const int64_t rows = nb.rows(b);
-    for (int lane = 0; lane < block_lanes; ++lane) {
-      const int32_t i = b * block_lanes + lane;
-      if (i >= nb.n_particles) break;
-      for (int64_t k = 0; k < rows; ++k) {
-        const int32_t j = nb.row(b, k)[lane];
-        if (j == i) continue;
-        double dx = ctx.x[i] - ctx.x[j], dy = ctx.y[i] - ctx.y[j];
-        ctx.box.minimum_image(dx, dy);
-        const double r2 = dx * dx + dy * dy;
-        if (r2 < h2 && r2 < best) best = r2;
-      }
-    }
-  }
-  return std::sqrt(best);
-}
-
 }  // namespace ibsph::kernels

@@ -1,5 +1,5 @@
 #pragma once
-// Particle shifting, eq. 30 (Xu et al.), and the smallest pair distance for eq. 29.
+// Particle shifting, eq. 30 (Xu et al.).
 //
 //   dr_i = beta V_max dt sum_j (rbar_i^2 / r_ij^2) e_ij,   rbar_i = mean_j r_ij,
 // over the neighbours within the support, boundary particles included (this keeps fluid off the
@@ -22,9 +22,5 @@ struct ShiftingIn {
 
 // Writes dr for fluid particles and 0 for the others.
 void shifting_displacement(const PairContext& ctx, const ShiftingIn& in, VectorOut dr, BlockRange range);
-
-// Smallest |r_ij| over the listed pairs within the support, of the particles in `range`
-// (infinity when there are none).
-double min_pair_distance(const PairContext& ctx, BlockRange range);
 
 }  // namespace ibsph::kernels
