@@ -407,8 +407,7 @@ void FluidSimulation::pass_pressure_second_derivatives() {
   const auto div_grad_p = store_[div_grad_p_];
   const auto div_g = store_[div_g_];
   for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) {
-    kernels::pressure_laplacian(ctx, bh, pr, g, div_grad_p, r);  // eq. 10
-    kernels::divergence(ctx, b, g, div_g, r);                     // eq. 9
+    kernels::pressure_second_derivatives(ctx, b, bh, pr, g, div_grad_p, div_g, r);  // eqs. 10 and 9
   });
 }
 

@@ -352,7 +352,54 @@ struct SecondDerivativesPass {
   }
 };
 
+// ---- eqs. 10 and 9 fused: <div grad P/rho>, <div G> (the pressure terms of eq. 8) ---------------
+struct PressureSecondDerivativesPass {
+  detail::Geometry g;
+  SymPtrs b, bh;
+  const double* p;
+  const double* rho;
+  const double* gx;
+  const double* gy;
+  double* lap_p;
+  double* div_g;
+
+  template <class T>
+  struct Acc {
+    T xi, yi, pi, rhoi, gxi, gyi;
+    LaplacianSums<T> tp;
+    DivergenceSums<T> sg;
+  };
+  template <class T>
+  Acc<T> start(int32_t i) const {
+    const T z(0.0);
+    return {load<T>(g.x + i), load<T>(g.y + i), load<T>(p + i), load<T>(rho + i),
+            load<T>(gx + i),  load<T>(gy + i),  {z, z, z},      {z, z, z}};
+  }
+  template <class T, class J>
+  void pair(Acc<T>& a, const J& j) const {
+    const auto q = detail::pair_geometry(g, a.xi, a.yi, j);
+    const T v = q.w * detail::inv_r2_masked(q.r2);
+    const T gxj = j(gx), gyj = j(gy);
+    const T du = T(2.0) * (a.pi - j(p)) / (a.rhoi + j(rho));  // (P_i - P_j) / rhobar_ij
+    accumulate_laplacian(a.tp, q, v, du, a.gxi, a.gyi);
+    accumulate_divergence(a.sg, q, gxj - a.gxi, gyj - a.gyi);
+  }
+  template <class T>
+  void finish(const Acc<T>& a, int32_t i) const {
+    store(lap_p + i, laplacian_of(a.tp, load<T>(bh.xx + i), load<T>(bh.xy + i), load<T>(bh.yy + i)));
+    store(div_g + i, divergence_of(a.sg, load<T>(b.xx + i), load<T>(b.xy + i), load<T>(b.yy + i)));
+  }
+};
+
 }  // namespace
+
+void pressure_second_derivatives(const PairContext& ctx, SymTensorIn b, SymTensorIn bh, PressureIn pr, VectorIn g,
+                                 ScalarOut div_grad_p_over_rho, ScalarOut div_g, BlockRange range, LoopKind loop) {
+  const PressureSecondDerivativesPass pass{detail::Geometry(ctx), SymPtrs(b),     SymPtrs(bh),
+                                           pr.p.data(),           pr.rho.data(), g.x.data(),
+                                           g.y.data(),            div_grad_p_over_rho.data(), div_g.data()};
+  detail::run_blocks(pass, ctx.blocks, range, loop);
+}
 
 void gradient(const PairContext& ctx, SymTensorIn b, ScalarIn u, VectorOut grad_u, BlockRange range, LoopKind loop) {
   const GradientPass pass{detail::Geometry(ctx), SymPtrs(b), u.data(), grad_u.x.data(), grad_u.y.data()};

@@ -58,6 +58,13 @@ void vector_laplacian(const PairContext& ctx, SymTensorIn bh, VectorIn u, Vector
 void pressure_laplacian(const PairContext& ctx, SymTensorIn bh, PressureIn pr, VectorIn g, ScalarOut out,
                         BlockRange range, LoopKind loop = LoopKind::simd);
 
+// eqs. 10 and 9 in one pair loop: <div grad P / rho>_i (with Bh) and <div G>_i (with B), the
+// pressure terms of the modified continuity equation (eq. 8). The engine's pipeline uses this
+// one: it needs <lap V> earlier (for the boundary pressure, eq. 13).
+void pressure_second_derivatives(const PairContext& ctx, SymTensorIn b, SymTensorIn bh, PressureIn pr, VectorIn g,
+                                 ScalarOut div_grad_p_over_rho, ScalarOut div_g, BlockRange range,
+                                 LoopKind loop = LoopKind::simd);
+
 // ---- stage 6 fused ---------------------------------------------------------------------------
 struct SecondDerivativesIn {
   SymTensorIn b, bh;

@@ -694,6 +694,15 @@ TEST_CASE("operators: SIMD and scalar loops agree on 1e5 particles", "[operators
     report(o ? "fused simd: eq. 10" : "fused scalar: eq. 10", rel_diff(f_lp[o], lp[0], n));
     report(o ? "fused simd: eq. 9" : "fused scalar: eq. 9", rel_diff(f_dg[o], dg[0], n));
   }
+  // The engine's pressure pass (eqs. 10 and 9 fused), both loops, against the single scalar passes.
+  Field pp_lp[2] = {c.field(), c.field()}, pp_dg[2] = {c.field(), c.field()};
+  both([&](LoopKind k, int o) {
+    pressure_second_derivatives(ctx, ts.b(), ts.bh(), {p, rho}, g, pp_lp[o], pp_dg[o], all, k);
+  });
+  for (int o = 0; o < 2; ++o) {
+    report(o ? "pressure pass simd: eq. 10" : "pressure pass scalar: eq. 10", rel_diff(pp_lp[o], lp[0], n));
+    report(o ? "pressure pass simd: eq. 9" : "pressure pass scalar: eq. 9", rel_diff(pp_dg[o], dg[0], n));
+  }
   WARN("SIMD vs scalar, " << n << " particles, " << c.search.pairs() << " pairs (max |d| / max |scalar|); worst "
                           << worst << msg.str());
 }
