@@ -9,6 +9,7 @@
 #include "engine/parallel.hpp"
 #include "kernels/boundary_pressure.hpp"
 #include "kernels/derivatives.hpp"
+#include "kernels/renormalised_velocity_derivatives.hpp"
 #include "kernels/shifting.hpp"
 
 namespace ibsph {
@@ -209,18 +210,16 @@ int32_t FluidSimulation::fluid_count() const {
 // ---- the pipeline ---------------------------------------------------------------------------
 
 std::vector<std::string_view> FluidSimulation::pipeline_passes() {
-  return {"boundary_kinematics", "volumes",          "renormalisation",
-          "velocity_gradient",   "velocity_laplacian", "boundary_pressure",
-          "pressure_gradient",   "pressure_second_derivatives", "rates", "body_forces"};
+  return {"boundary_kinematics", "volumes",           "renormalised_velocity_derivatives",
+          "boundary_pressure",   "pressure_gradient", "pressure_second_derivatives",
+          "rates",               "body_forces"};
 }
 
 void FluidSimulation::run_pass(std::string_view name) {
   if (!prepared_) prepare_step();
   if (name == "boundary_kinematics") return pass_boundary_kinematics();
   if (name == "volumes") return pass_volumes();
-  if (name == "renormalisation") return pass_renormalisation();
-  if (name == "velocity_gradient") return pass_velocity_gradient();
-  if (name == "velocity_laplacian") return pass_velocity_laplacian();
+  if (name == "renormalised_velocity_derivatives") return pass_renormalised_velocity_derivatives();
   if (name == "boundary_pressure") return pass_boundary_pressure();
   if (name == "pressure_gradient") return pass_pressure_gradient();
   if (name == "pressure_second_derivatives") return pass_pressure_second_derivatives();
@@ -336,32 +335,19 @@ void FluidSimulation::pass_volumes() {
   for (int32_t i = 0; i < n; ++i) volume[i] = m[i] / rho[i];  // omega = m / rho
 }
 
-void FluidSimulation::pass_renormalisation() {
+void FluidSimulation::pass_renormalised_velocity_derivatives() {
+  // DESIGN 3.10 steps 2, 3 and the velocity part of 6 in one pair loop: B, Bh (eqs. 5, 7),
+  // <grad V> (eq. 4) and <lap V> (eq. 6). <lap V> does not depend on the pressure and is needed
+  // before it, by the boundary pressure (eq. 13).
   const auto ctx = pair_context();
-  const kernels::RenormalisationOut out{{store_[bxx_], store_[bxy_], store_[byy_]},
-                                        {store_[bhxx_], store_[bhxy_], store_[bhyy_]},
-                                        store_[renorm_flags_]};
+  const kernels::RenormalisedVelocityDerivativesOut out{
+      {{store_[bxx_], store_[bxy_], store_[byy_]}, {store_[bhxx_], store_[bhxy_], store_[bhyy_]}, store_[renorm_flags_]},
+      {store_[dvx_dx_], store_[dvx_dy_], store_[dvy_dx_], store_[dvy_dy_]},
+      {store_[lap_vx_], store_[lap_vy_]}};
+  const kernels::VectorIn v{store_[f_.vx], store_[f_.vy]};
   for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) {
-    kernels::renormalisation(ctx, out, r, params_.renormalisation);
+    kernels::renormalised_velocity_derivatives(ctx, v, out, r, params_.renormalisation);
   });
-}
-
-void FluidSimulation::pass_velocity_gradient() {
-  const auto ctx = pair_context();
-  const kernels::SymTensorIn b{store_[bxx_], store_[bxy_], store_[byy_]};
-  const kernels::VectorIn v{store_[f_.vx], store_[f_.vy]};
-  const kernels::VectorGradientOut g{store_[dvx_dx_], store_[dvx_dy_], store_[dvy_dx_], store_[dvy_dy_]};
-  for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) { kernels::vector_gradient(ctx, b, v, g, r); });
-}
-
-void FluidSimulation::pass_velocity_laplacian() {
-  const auto ctx = pair_context();
-  const kernels::SymTensorIn bh{store_[bhxx_], store_[bhxy_], store_[bhyy_]};
-  const kernels::VectorIn v{store_[f_.vx], store_[f_.vy]};
-  const kernels::VectorGradientIn g{store_[dvx_dx_], store_[dvx_dy_], store_[dvy_dx_], store_[dvy_dy_]};
-  const kernels::VectorOut lap{store_[lap_vx_], store_[lap_vy_]};
-  for_each_block_range(ctx.blocks.n_blocks(),
-                       [&](kernels::BlockRange r) { kernels::vector_laplacian(ctx, bh, v, g, lap, r); });
 }
 
 void FluidSimulation::pass_boundary_pressure() {
@@ -476,9 +462,7 @@ void FluidSimulation::stage_update(int which) {
 void FluidSimulation::stage(int which) {
   pass_boundary_kinematics();
   pass_volumes();
-  pass_renormalisation();
-  pass_velocity_gradient();
-  pass_velocity_laplacian();
+  pass_renormalised_velocity_derivatives();
   pass_boundary_pressure();
   pass_pressure_gradient();
   pass_pressure_second_derivatives();

@@ -112,9 +112,7 @@ class FluidSimulation {
   void stage(int which);  // 0 = predictor, 1 = corrector
   void pass_boundary_kinematics();
   void pass_volumes();
-  void pass_renormalisation();
-  void pass_velocity_gradient();
-  void pass_velocity_laplacian();
+  void pass_renormalised_velocity_derivatives();
   void pass_boundary_pressure();
   void pass_pressure_gradient();
   void pass_pressure_second_derivatives();

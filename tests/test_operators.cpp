@@ -22,6 +22,7 @@
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
 #include "kernels/derivatives.hpp"
+#include "kernels/renormalised_velocity_derivatives.hpp"
 #include "kernels/renormalisation.hpp"
 
 namespace {
@@ -694,6 +695,27 @@ TEST_CASE("operators: SIMD and scalar loops agree on 1e5 particles", "[operators
     report(o ? "fused simd: eq. 10" : "fused scalar: eq. 10", rel_diff(f_lp[o], lp[0], n));
     report(o ? "fused simd: eq. 9" : "fused scalar: eq. 9", rel_diff(f_dg[o], dg[0], n));
   }
+  // The engine's first stage pass (B, Bh, <grad V>, <lap V> in one loop), both loops, against the
+  // single scalar passes: the same sums regrouped (see kernels/renormalised_velocity_derivatives.hpp).
+  for (int o = 0; o < 2; ++o) {
+    const LoopKind k = o ? LoopKind::simd : LoopKind::scalar;
+    Tensors tf(c);
+    Field fg[4] = {c.field(), c.field(), c.field(), c.field()};
+    Field flx = c.field(), fly = c.field();
+    renormalised_velocity_derivatives(ctx, {vx, vy}, {tf.out(), {fg[0], fg[1], fg[2], fg[3]}, {flx, fly}}, all, {},
+                                      k);
+    const char* tag = o ? "first pass simd: " : "first pass scalar: ";
+    report((std::string(tag) + "B xx").c_str(), rel_diff(tf.bxx, ts.bxx, n));
+    report((std::string(tag) + "Bh xy").c_str(), rel_diff(tf.bhxy, ts.bhxy, n));
+    report((std::string(tag) + "Bh yy").c_str(), rel_diff(tf.bhyy, ts.bhyy, n));
+    for (int q = 0; q < 4; ++q) report((std::string(tag) + "grad V").c_str(), rel_diff(fg[q], g4[0][q], n));
+    report((std::string(tag) + "lap V x").c_str(), rel_diff(flx, lvx[0], n));
+    report((std::string(tag) + "lap V y").c_str(), rel_diff(fly, lvy[0], n));
+    int mismatch = 0;
+    for (int32_t i = 0; i < n; ++i) mismatch += tf.flags[std::size_t(i)] != ts.flags[std::size_t(i)];
+    CHECK(mismatch == 0);
+  }
+
   // The engine's pressure pass (eqs. 10 and 9 fused), both loops, against the single scalar passes.
   Field pp_lp[2] = {c.field(), c.field()}, pp_dg[2] = {c.field(), c.field()};
   both([&](LoopKind k, int o) {
