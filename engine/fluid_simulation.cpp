@@ -94,8 +94,9 @@ FluidSimulation::FluidSimulation(const FluidParameters& params, const SearchDoma
 
 // ---- building -------------------------------------------------------------------------------
 
-void FluidSimulation::add_fluid_particle(Vec2 position, Vec2 velocity, double pressure) {
-  if (prepared_) throw std::logic_error("add_fluid_particle: particles must be added before the first step");
+int32_t FluidSimulation::append_particle(ParticleKind kind, int32_t owner, Vec2 position, Vec2 velocity,
+                                         double pressure) {
+  if (prepared_) throw std::logic_error("particles and bodies must be added before the first step");
   const int32_t i = store_.size();
   store_.resize(i + 1);
   store_[f_.x][i] = position.x;
@@ -104,10 +105,15 @@ void FluidSimulation::add_fluid_particle(Vec2 position, Vec2 velocity, double pr
   store_[f_.vy][i] = velocity.y;
   store_[f_.p][i] = pressure;
   store_[f_.rho][i] = params_.rho0 + (pressure - params_.p0) / (params_.c * params_.c);  // eq. 3
-  store_[f_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;
-  store_[f_.kind][i] = static_cast<uint8_t>(ParticleKind::fluid);
-  store_[f_.owner][i] = -1;
+  store_[f_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;  // volume dx0^2 (DESIGN 3.11)
+  store_[f_.kind][i] = static_cast<uint8_t>(kind);
+  store_[f_.owner][i] = owner;
   store_[f_.id][i] = i;
+  return i;
+}
+
+void FluidSimulation::add_fluid_particle(Vec2 position, Vec2 velocity, double pressure) {
+  append_particle(ParticleKind::fluid, -1, position, velocity, pressure);
 }
 
 int32_t FluidSimulation::add_wall(const WallMotion& motion) {
@@ -116,24 +122,13 @@ int32_t FluidSimulation::add_wall(const WallMotion& motion) {
 }
 
 void FluidSimulation::add_wall_particle(int32_t wall, Vec2 position, Vec2 normal) {
-  if (prepared_) throw std::logic_error("add_wall_particle: particles must be added before the first step");
   if (wall < 0 || wall >= static_cast<int32_t>(walls_.size())) {
     throw std::invalid_argument("add_wall_particle: no wall " + std::to_string(wall));
   }
   const double norm = std::hypot(normal.x, normal.y);
   if (!(norm > 0)) throw std::invalid_argument("add_wall_particle: zero normal");
-  const int32_t i = store_.size();
-  store_.resize(i + 1);
-  store_[f_.x][i] = position.x;
-  store_[f_.y][i] = position.y;
-  store_[f_.vx][i] = walls_[std::size_t(wall)].velocity.x;
-  store_[f_.vy][i] = walls_[std::size_t(wall)].velocity.y;
-  store_[f_.p][i] = params_.p0;
-  store_[f_.rho][i] = params_.rho0;
-  store_[f_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;
-  store_[f_.kind][i] = static_cast<uint8_t>(ParticleKind::wall);
-  store_[f_.owner][i] = wall;
-  store_[f_.id][i] = i;
+  const int32_t i =
+      append_particle(ParticleKind::wall, wall, position, walls_[std::size_t(wall)].velocity, params_.p0);
   store_[f_.nx][i] = normal.x / norm;
   store_[f_.ny][i] = normal.y / norm;
   store_[f_.arc_length][i] = params_.dx0;
@@ -153,7 +148,7 @@ void FluidSimulation::add_wall_segment(int32_t wall, Vec2 a, Vec2 b, Vec2 normal
 }
 
 int32_t FluidSimulation::add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial) {
-  if (prepared_) throw std::logic_error("add_body: bodies must be added before the first step");
+  if (prepared_) throw std::logic_error("particles and bodies must be added before the first step");
   if (!shape) throw std::invalid_argument("add_body: no shape");
   require_positive(density, "body density", "kg/m^3");
   RigidBody body;
@@ -166,21 +161,10 @@ int32_t FluidSimulation::add_body(std::shared_ptr<const BodyShape> shape, double
   const auto& b = bodies_.back();
   const SurfaceSamples surface = b.shape->surface(params_.dx0);
   for (std::size_t k = 0; k < surface.points.size(); ++k) {
-    const int32_t i = store_.size();
-    store_.resize(i + 1);
     const Vec2 p = b.to_world(surface.points[k]);
     const Vec2 n = rotate(surface.normals[k], b.state.angle);
     const Vec2 v = b.state.velocity + cross_z(b.state.angular_velocity, p - b.state.position);
-    store_[f_.x][i] = p.x;
-    store_[f_.y][i] = p.y;
-    store_[f_.vx][i] = v.x;
-    store_[f_.vy][i] = v.y;
-    store_[f_.p][i] = params_.p0;
-    store_[f_.rho][i] = params_.rho0;
-    store_[f_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;
-    store_[f_.kind][i] = static_cast<uint8_t>(ParticleKind::body);
-    store_[f_.owner][i] = index;
-    store_[f_.id][i] = i;
+    const int32_t i = append_particle(ParticleKind::body, index, p, v, params_.p0);
     store_[f_.nx][i] = n.x;
     store_[f_.ny][i] = n.y;
     store_[f_.arc_length][i] = surface.arc_lengths[k];

@@ -109,6 +109,8 @@ class FluidSimulation {
   [[nodiscard]] double support_radius() const { return kernel_.h; }
 
  private:
+  // A new particle with mass rho0 dx0^2 and density from the EOS; returns its index.
+  int32_t append_particle(ParticleKind kind, int32_t owner, Vec2 position, Vec2 velocity, double pressure);
   void stage(int which);  // 0 = predictor, 1 = corrector
   void pass_boundary_kinematics();
   void pass_volumes();

@@ -163,17 +163,14 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
   // buffer (already in the block layout), then the buffers are concatenated. Candidates are
   // visited in a fixed order (adjacent cells by rank, then by slot), so the lists, and every sum
   // over them, are the same on any thread count.
-  const bool parallel = n_blocks >= 256;
-#pragma omp parallel if (parallel)
+#pragma omp parallel if (n_blocks >= min_blocks_per_parallel_pass)
   {
+    const auto [b0, b1] = this_threads_blocks(n_blocks);
 #ifdef _OPENMP
-    const int32_t threads = omp_get_num_threads(), me = omp_get_thread_num();
+    ThreadLists& mine = per_thread_[std::size_t(omp_get_thread_num())];
 #else
-    const int32_t threads = 1, me = 0;
+    ThreadLists& mine = per_thread_[0];
 #endif
-    const int32_t chunk = (n_blocks + threads - 1) / threads;
-    const int32_t b0 = std::min(n_blocks, me * chunk), b1 = std::min(n_blocks, b0 + chunk);
-    ThreadLists& mine = per_thread_[std::size_t(me)];
     mine.entries.clear();
     mine.first_block = b0;
     mine.pairs = 0;

@@ -18,18 +18,24 @@ namespace ibsph {
 // barrier, which made small cases (the channel tests) ten times slower with two threads.
 inline constexpr int32_t min_blocks_per_parallel_pass = 256;
 
+// Inside a parallel region: this thread's contiguous share of n_blocks (static split).
+inline kernels::BlockRange this_threads_blocks(int32_t n_blocks) {
+#ifdef _OPENMP
+  const int32_t threads = omp_get_num_threads(), me = omp_get_thread_num();
+#else
+  const int32_t threads = 1, me = 0;
+#endif
+  const int32_t chunk = (n_blocks + threads - 1) / threads;
+  const int32_t begin = std::min(n_blocks, me * chunk);
+  return {begin, std::min(n_blocks, begin + chunk)};
+}
+
 template <class Fn>
 void for_each_block_range(int32_t n_blocks, Fn&& fn) {
 #pragma omp parallel if (n_blocks >= min_blocks_per_parallel_pass)
   {
-#ifdef _OPENMP
-    const int32_t threads = omp_get_num_threads(), me = omp_get_thread_num();
-#else
-    const int32_t threads = 1, me = 0;
-#endif
-    const int32_t chunk = (n_blocks + threads - 1) / threads;
-    const int32_t begin = std::min(n_blocks, me * chunk), end = std::min(n_blocks, begin + chunk);
-    if (begin < end) fn(kernels::BlockRange{begin, end});
+    const kernels::BlockRange range = this_threads_blocks(n_blocks);
+    if (range.begin < range.end) fn(range);
   }
 }
 
