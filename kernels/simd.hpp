@@ -12,13 +12,27 @@ using batch_i64 = xsimd::batch<int64_t>;
 using batch_bool_d = xsimd::batch_bool<double>;
 inline constexpr std::size_t simd_width = batch_d::size;
 
-// Gather a batch of doubles base[index[0..W-1]] from 32-bit indices.
-// xsimd 8.1 gathers need an index batch of the same width as the data batch (int64 for double),
-// so the 32-bit indices are widened first.
+// base[index[l]] for the lanes l of a batch, from 64-bit indices. xsimd 8.1's batch::gather
+// never reaches its AVX2 / AVX-512 gather instructions (its dispatch passes two template
+// arguments to overloads that take one, so the element-by-element fallback is chosen: measured
+// at 9 % of a whole step), so the instructions are called here.
+inline batch_d gather(const double* base, const batch_i64& index) {
+#if defined(__AVX512F__)
+  static_assert(simd_width == 8);
+  return batch_d(_mm512_i64gather_pd(index, base, 8));
+#elif defined(__AVX2__)
+  static_assert(simd_width == 4);
+  return batch_d(_mm256_i64gather_pd(base, index, 8));
+#else
+  return batch_d::gather(base, index);
+#endif
+}
+
+// The same from 32-bit indices (widened first).
 inline batch_d gather(const double* base, const int32_t* index) {
   alignas(64) int64_t wide[simd_width];
   for (std::size_t l = 0; l < simd_width; ++l) wide[l] = index[l];
-  return batch_d::gather(base, batch_i64::load_aligned(wide));
+  return gather(base, batch_i64::load_aligned(wide));
 }
 
 }  // namespace ibsph::kernels
