@@ -20,6 +20,7 @@
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
 #include "kernels/derivatives.hpp"
+#include "kernels/renormalised_velocity_derivatives.hpp"
 #include "kernels/renormalisation.hpp"
 
 namespace {
@@ -192,6 +193,29 @@ void BM_stage6_fused(benchmark::State& state) {
   });
 }
 
+// The engine's two fused stage passes (DESIGN 3.10 as the pipeline runs it).
+void BM_first_pass_fused(benchmark::State& state) {  // B, Bh, <grad V>, <lap V>
+  static Field tb[8];  // its own outputs: B, Bh, <lap V> (the gradient goes to out1..4)
+  static aligned_vector<uint8_t> tf;
+  run(state, [](Fixture& fx, const PairContext& c, BlockRange r, LoopKind loop) {
+    if (tf.size() != fx.flags.size()) {
+      for (auto& t : tb) t.assign(fx.flags.size(), 0.0);
+      tf.assign(fx.flags.size(), 0);
+    }
+    renormalised_velocity_derivatives(c, {fx.ux, fx.uy},
+                                      {{{tb[0], tb[1], tb[2]}, {tb[3], tb[4], tb[5]}, tf},
+                                       {fx.out1, fx.out2, fx.out3, fx.out4},
+                                       {tb[6], tb[7]}},
+                                      r, {}, loop);
+  });
+}
+void BM_pressure_pass_fused(benchmark::State& state) {  // eqs. 10 and 9
+  run(state, [](Fixture& fx, const PairContext& c, BlockRange r, LoopKind loop) {
+    pressure_second_derivatives(c, fx.b(), fx.bh(), {fx.p, fx.rho}, VectorIn{fx.pgx, fx.pgy}, fx.out3, fx.out4, r,
+                                loop);
+  });
+}
+
 void args(benchmark::internal::Benchmark* b) {
   b->ArgNames({"threads", "simd"});
   for (int simd : {1, 0})
@@ -209,6 +233,8 @@ BENCHMARK(BM_vector_laplacian)->Apply(args);
 BENCHMARK(BM_pressure_laplacian)->Apply(args);
 BENCHMARK(BM_stage6_separate)->Apply(args);
 BENCHMARK(BM_stage6_fused)->Apply(args);
+BENCHMARK(BM_first_pass_fused)->Apply(args);
+BENCHMARK(BM_pressure_pass_fused)->Apply(args);
 
 }  // namespace
 
