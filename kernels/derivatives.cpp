@@ -4,9 +4,11 @@
 // detail::run_blocks, once with T = batch_d (one SIMD lane per particle of a block) and once with
 // T = double (the scalar reference loop).
 // GCC 12 false positive in its own AVX-512 headers (_mm512_undefined_* self-initialisation,
-// GCC bug 105593, fixed in GCC 13) fires on every inlined xsimd AVX-512 call.
+// GCC bug 105593, fixed in GCC 13) fires on every inlined xsimd AVX-512 call, as
+// -Wmaybe-uninitialized or, depending on inlining, -Wuninitialized.
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 #include "kernels/derivatives.hpp"
 

@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""Compare falling_cylinder runs with Glowinski et al. (2001): the cylinder's fall velocity against time.
+
+Usage: analyse.py RUN_DIR [RUN_DIR ...] [--png FILE]
+Reads RUN_DIR/bodies.npy and RUN_DIR/run.json, prints v(t) against the reference at every reference
+time the run reached (relative deviation), the maximum fall speed against 0.05575 m/s, and writes a
+figure like the paper's Fig. 6. Needs numpy (and matplotlib for the figure).
+"""
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REFERENCE_MAX_SPEED = 0.05575  # m/s, Glowinski et al. 2001 (reference file summary)
+
+
+def load_reference():
+    # '#' comment lines (source and set-up), then a header line t_s,v_m_per_s, then the data.
+    with open(os.path.join(HERE, "reference_glowinski2001_v.csv")) as f:
+        rows = [line for line in f if line.strip() and not line.startswith("#")]
+    data = np.array([[float(v) for v in line.split(",")] for line in rows[1:]])
+    return data[:, 0], data[:, 1]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("runs", nargs="+", help="output folders of falling_cylinder")
+    parser.add_argument("--png", default=None, help="figure to write (default: RUN_DIR/falling_v.png of the first run)")
+    args = parser.parse_args()
+
+    t_ref, v_ref = load_reference()
+    curves = []
+    for run in args.runs:
+        with open(os.path.join(run, "run.json")) as f:
+            meta = json.load(f)
+        b = np.load(os.path.join(run, "bodies.npy"))
+        b = b[b["body"] == 0]
+        label = f'{meta["parameters"]["method"]}, dx0 = {meta["parameters"]["dx_m"]:.3g} m'
+        reached = t_ref <= b["t"][-1]
+        v_run = np.interp(t_ref[reached], b["t"], b["vy"])
+        rel = (v_run - v_ref[reached]) / np.abs(v_ref[reached])
+        print(f"{run}: {label}, status {meta['status']}, t reached {b['t'][-1]:.3f} s")
+        print("   t [s]   v run [m/s]   v ref [m/s]   (run - ref)/|ref|")
+        for t, v, vr, r in zip(t_ref[reached], v_run, v_ref[reached], rel):
+            print(f"  {t:6.3f}   {v:+.5f}      {vr:+.5f}      {r:+.4f}")
+        peak = np.max(-b["vy"])
+        print(f"  max fall speed {peak:.5f} m/s ({(peak - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED:+.2%} of "
+              f"{REFERENCE_MAX_SPEED}), max |omega| {np.max(np.abs(b['omega'])):.3g} rad/s, "
+              f"max |x - x0| {np.max(np.abs(b['x'] - b['x'][0])):.3g} m")
+        curves.append((label, b["t"], b["vy"]))
+
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib not available: no figure", file=sys.stderr)
+        return 0
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(t_ref, v_ref, "ko", mfc="none", label="Glowinski et al. 2001")
+    for label, t, v in curves:
+        ax.plot(t, v, label=label)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("v_y [m/s]")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    out = args.png or os.path.join(args.runs[0], "falling_v.png")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
