@@ -58,6 +58,16 @@ inline void validate_common(const CommonOptions& o) {
   if (o.threads < 0) throw std::invalid_argument("--threads " + std::to_string(o.threads) + ": must be >= 0");
 }
 
+// The body must be resolved by a few particles per radius for the surface ring and the fluid
+// around it to be meaningful (issue 9's rule); dx must be positive.
+inline void validate_resolution(double dx, double radius) {
+  if (!(dx > 0)) throw std::invalid_argument("--dx " + std::to_string(dx) + ": must be positive");
+  if (radius / dx < 4) {
+    throw std::invalid_argument("--dx " + std::to_string(dx) + ": only " + std::to_string(radius / dx) +
+                                " particles per radius; at least 4 are needed");
+  }
+}
+
 // Parses, then runs `body` with failures mapped to exit codes.
 inline int guarded_main(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   try {

@@ -7,21 +7,14 @@ reference time (as a fraction of the channel height H) and writes a figure like 
 Needs numpy (and matplotlib for the figure).
 """
 import argparse
-import json
 import os
 import sys
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-
-
-def load_reference():
-    # '#' comment lines (source and set-up), then a header line t_s,y_m, then the data.
-    with open(os.path.join(HERE, "reference_feng2002_y.csv")) as f:
-        rows = [line for line in f if line.strip() and not line.startswith("#")]
-    data = np.array([[float(v) for v in line.split(",")] for line in rows[1:]])
-    return data[:, 0], data[:, 1]
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+from results import load_reference_csv, load_run  # noqa: E402
 
 
 def main():
@@ -30,15 +23,11 @@ def main():
     parser.add_argument("--png", default=None, help="figure to write (default: RUN_DIR/couette_y.png of the first run)")
     args = parser.parse_args()
 
-    t_ref, y_ref = load_reference()
+    t_ref, y_ref = load_reference_csv(os.path.join(HERE, "reference_feng2002_y.csv"))
     curves = []
     for run in args.runs:
-        with open(os.path.join(run, "run.json")) as f:
-            meta = json.load(f)
+        meta, b, label = load_run(run)
         height = meta["parameters"]["height_m"]
-        b = np.load(os.path.join(run, "bodies.npy"))
-        b = b[b["body"] == 0]
-        label = f'{meta["parameters"]["method"]}, dx0 = {meta["parameters"]["dx_m"]:.3g} m'
         reached = t_ref <= b["t"][-1]
         dev = (np.interp(t_ref[reached], b["t"], b["y"]) - y_ref[reached]) / height
         print(f"{run}: {label}, status {meta['status']}, t_end reached {b['t'][-1]:.2f} s")

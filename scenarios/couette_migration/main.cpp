@@ -53,11 +53,7 @@ int main(int argc, char** argv) {
     if (start_x < 0) start_x = 0.5 * length;
     if (start_y < 0) start_y = start_y_over_height * height;
     if (!(height > 0) || !(length > 0)) throw std::invalid_argument("--height/--length: must be positive");
-    if (!(dx > 0)) throw std::invalid_argument("--dx " + std::to_string(dx) + ": must be positive");
-    if (radius / dx < 4) {
-      throw std::invalid_argument("--dx " + std::to_string(dx) + ": only " + std::to_string(radius / dx) +
-                                  " particles per radius; at least 4 are needed");
-    }
+    scenario::validate_resolution(dx, radius);
     if (start_y - radius <= 0 || start_y + radius >= height || start_x < 0 || start_x >= length) {
       throw std::invalid_argument("--start-x/--start-y (" + std::to_string(start_x) + ", " + std::to_string(start_y) +
                                   ") m: the cylinder must lie inside the channel, clear of the walls");

@@ -7,22 +7,15 @@ time the run reached (relative deviation), the maximum fall speed against 0.0557
 figure like the paper's Fig. 6. Needs numpy (and matplotlib for the figure).
 """
 import argparse
-import json
 import os
 import sys
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+from results import load_reference_csv, load_run  # noqa: E402
 REFERENCE_MAX_SPEED = 0.05575  # m/s, Glowinski et al. 2001 (reference file summary)
-
-
-def load_reference():
-    # '#' comment lines (source and set-up), then a header line t_s,v_m_per_s, then the data.
-    with open(os.path.join(HERE, "reference_glowinski2001_v.csv")) as f:
-        rows = [line for line in f if line.strip() and not line.startswith("#")]
-    data = np.array([[float(v) for v in line.split(",")] for line in rows[1:]])
-    return data[:, 0], data[:, 1]
 
 
 def main():
@@ -31,14 +24,10 @@ def main():
     parser.add_argument("--png", default=None, help="figure to write (default: RUN_DIR/falling_v.png of the first run)")
     args = parser.parse_args()
 
-    t_ref, v_ref = load_reference()
+    t_ref, v_ref = load_reference_csv(os.path.join(HERE, "reference_glowinski2001_v.csv"))
     curves = []
     for run in args.runs:
-        with open(os.path.join(run, "run.json")) as f:
-            meta = json.load(f)
-        b = np.load(os.path.join(run, "bodies.npy"))
-        b = b[b["body"] == 0]
-        label = f'{meta["parameters"]["method"]}, dx0 = {meta["parameters"]["dx_m"]:.3g} m'
+        meta, b, label = load_run(run)
         reached = t_ref <= b["t"][-1]
         v_run = np.interp(t_ref[reached], b["t"], b["vy"])
         rel = (v_run - v_ref[reached]) / np.abs(v_ref[reached])

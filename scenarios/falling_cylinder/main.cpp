@@ -51,11 +51,7 @@ int main(int argc, char** argv) {
   return scenario::guarded_main(app, argc, argv, [&] {
     scenario::validate_common(common);
     if (!(width > 0) || !(height > 0)) throw std::invalid_argument("--width/--height: the box must have a positive size");
-    if (!(dx > 0)) throw std::invalid_argument("--dx " + std::to_string(dx) + ": must be positive");
-    if (radius / dx < 4) {
-      throw std::invalid_argument("--dx " + std::to_string(dx) + ": only " + std::to_string(radius / dx) +
-                                  " particles per radius; at least 4 are needed");
-    }
+    scenario::validate_resolution(dx, radius);
     if (start_x - radius <= 0 || start_x + radius >= width || start_y - radius <= 0 || start_y + radius >= height) {
       throw std::invalid_argument("--start-x/--start-y (" + std::to_string(start_x) + ", " + std::to_string(start_y) +
                                   ") m: the cylinder must lie inside the box, clear of the walls");
