@@ -148,7 +148,9 @@ struct LaneIndex {
 };
 struct BatchIndex {
   batch_i64 j;
-  batch_d operator()(const double* base) const { return kernels::gather(base, j); }
+  // xsimd's element-by-element gather: measured faster than the vgatherqpd instruction on this
+  // host for most passes (kernels/simd.hpp, kernels::gather).
+  batch_d operator()(const double* base) const { return batch_d::gather(base, j); }
 };
 
 // One row of a block (simd_width consecutive int32 indices) widened once for all the gathers of

@@ -12,10 +12,13 @@ using batch_i64 = xsimd::batch<int64_t>;
 using batch_bool_d = xsimd::batch_bool<double>;
 inline constexpr std::size_t simd_width = batch_d::size;
 
-// base[index[l]] for the lanes l of a batch, from 64-bit indices. xsimd 8.1's batch::gather
-// never reaches its AVX2 / AVX-512 gather instructions (its dispatch passes two template
-// arguments to overloads that take one, so the element-by-element fallback is chosen: measured
-// at 9 % of a whole step), so the instructions are called here.
+// base[index[l]] for the lanes l of a batch, from 64-bit indices, with the hardware gather.
+// xsimd 8.1's batch::gather never reaches its AVX2 / AVX-512 gather instructions (its dispatch
+// passes two template arguments to overloads that take one) and inserts element by element.
+// Measured on the AVX-512 development host, pass by pass, the element-by-element version is
+// faster for most passes (renormalisation 6.2 vs 9.2 ms, vector Laplacian 7.6 vs 13.2 ms;
+// pressure gradient the other way, 7.0 vs 5.3 ms), so the pair passes use batch_d::gather and
+// this stays for callers that measure a gain.
 inline batch_d gather(const double* base, const batch_i64& index) {
 #if defined(__AVX512F__)
   static_assert(simd_width == 8);
