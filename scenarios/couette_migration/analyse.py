@@ -14,7 +14,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
-from results import load_reference_csv, load_run  # noqa: E402
+from results import load_reference_csv, load_run, plot_against_reference  # noqa: E402
 
 
 def main():
@@ -39,25 +39,11 @@ def main():
                   f"final y/H = {b['y'][-1] / height:.4f}, final omega = {b['omega'][-1]:.4f} rad/s")
         curves.append((label, b["t"], b["y"] / height, height))
 
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib not available: no figure", file=sys.stderr)
-        return 0
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(t_ref, y_ref / curves[0][3], "ko", mfc="none", label="Feng 2002")
-    for label, t, y, _ in curves:
-        ax.plot(t, y, label=label)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("y / H")
-    ax.legend()
-    ax.grid(alpha=0.3)
     out = args.png or os.path.join(args.runs[0], "couette_y.png")
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    print(f"wrote {out}")
+    if plot_against_reference((t_ref, y_ref / curves[0][3]), "Feng 2002", [(c[0], c[1], c[2]) for c in curves], "t [s]", "y / H", out):
+        print(f"wrote {out}")
+    else:
+        print("matplotlib not available: no figure", file=sys.stderr)
     return 0
 
 

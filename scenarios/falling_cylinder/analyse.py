@@ -14,7 +14,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
-from results import load_reference_csv, load_run  # noqa: E402
+from results import load_reference_csv, load_run, plot_against_reference  # noqa: E402
 REFERENCE_MAX_SPEED = 0.05575  # m/s, Glowinski et al. 2001 (reference file summary)
 
 
@@ -41,25 +41,11 @@ def main():
               f"max |x - x0| {np.max(np.abs(b['x'] - b['x'][0])):.3g} m")
         curves.append((label, b["t"], b["vy"]))
 
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib not available: no figure", file=sys.stderr)
-        return 0
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(t_ref, v_ref, "ko", mfc="none", label="Glowinski et al. 2001")
-    for label, t, v in curves:
-        ax.plot(t, v, label=label)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("v_y [m/s]")
-    ax.legend()
-    ax.grid(alpha=0.3)
     out = args.png or os.path.join(args.runs[0], "falling_v.png")
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    print(f"wrote {out}")
+    if plot_against_reference((t_ref, v_ref), "Glowinski et al. 2001", [(c[0], c[1], c[2]) for c in curves], "t [s]", "v_y [m/s]", out):
+        print(f"wrote {out}")
+    else:
+        print("matplotlib not available: no figure", file=sys.stderr)
     return 0
 
 
