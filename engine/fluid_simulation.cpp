@@ -41,6 +41,9 @@ const FluidParameters& validated(const FluidParameters& p) {
   if (!(p.beta >= 0) || !std::isfinite(p.beta)) {
     throw std::invalid_argument("shifting coefficient beta must be non-negative, got " + fmt(p.beta));
   }
+  if (!(p.fickian_a >= 0) || !std::isfinite(p.fickian_a)) {
+    throw std::invalid_argument("Fickian shifting coefficient A must be non-negative, got " + fmt(p.fickian_a));
+  }
   return p;
 }
 
@@ -474,14 +477,26 @@ void FluidSimulation::advect_and_shift() {
     y[i] += dt * vy[i];
     vmax2 = std::max(vmax2, vx[i] * vx[i] + vy[i] * vy[i]);
   }
-  if (params_.beta > 0 && vmax2 > 0) {
-    // Eq. 30 at r^{n+1}, with the neighbour blocks of r^n: the step moves particles by about
+  const bool shifting_on = params_.shifting == ShiftingLaw::xu_eq30 ? params_.beta > 0 : params_.fickian_a > 0;
+  if (shifting_on && vmax2 > 0) {
+    // Shifting at r^{n+1}, with the neighbour blocks of r^n: the step moves particles by about
     // 0.03 dx0, far inside the support, and pairs beyond it are dropped by the r < h test.
     const auto ctx = pair_context();
-    const kernels::ShiftingIn in{kind, {store_[f_.nx], store_[f_.ny]}, params_.beta * std::sqrt(vmax2) * dt};
     const kernels::VectorOut dr{store_[shift_x_], store_[shift_y_]};
-    for_each_block_range(ctx.blocks.n_blocks(),
-                         [&](kernels::BlockRange r) { kernels::shifting_displacement(ctx, in, dr, r); });
+    const kernels::VectorIn normal{store_[f_.nx], store_[f_.ny]};
+    if (params_.shifting == ShiftingLaw::xu_eq30) {
+      const kernels::ShiftingIn in{kind, normal, params_.beta * std::sqrt(vmax2) * dt,
+                                   params_.dx0};
+      for_each_block_range(ctx.blocks.n_blocks(),
+                           [&](kernels::BlockRange r) { kernels::shifting_displacement(ctx, in, dr, r); });
+    } else {
+      // omega_j from the end-of-step density (the volumes pass of the corrector is one stage old).
+      pass_volumes();
+      const kernels::FickianShiftingIn in{kind, normal, params_.fickian_a * 0.5 * kernel_.h * std::sqrt(vmax2) * dt,
+                                          kernel_.value(params_.dx0), 0.2, params_.dx0};
+      for_each_block_range(ctx.blocks.n_blocks(),
+                           [&](kernels::BlockRange r) { kernels::fickian_shifting_displacement(ctx, in, dr, r); });
+    }
     const auto sx = store_[shift_x_], sy = store_[shift_y_];
 #pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
     for (int32_t i = 0; i < n; ++i) {

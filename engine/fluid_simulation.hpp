@@ -28,6 +28,12 @@
 
 namespace ibsph {
 
+// Which particle-shifting law runs after each step (section 3.9).
+enum class ShiftingLaw : uint8_t {
+  xu_eq30,  // the paper's eq. 30, coefficient beta
+  fickian,  // Lind et al. 2012 / Sun et al. 2017 (kernels/shifting.hpp), D = A (h/2) V_max dt
+};
+
 struct FluidParameters {
   double dx0 = 0;                  // initial particle spacing [m]
   double rho0 = 1000;              // reference density [kg/m^3]
@@ -36,6 +42,8 @@ struct FluidParameters {
   double p0 = 0;                   // background pressure in the EOS P - P0 = c^2 (rho - rho0) [Pa]
   double alpha = 0.5;              // time-step factor of eq. 29
   double beta = 0;                 // shifting coefficient of eq. 30 (0 = off)
+  ShiftingLaw shifting = ShiftingLaw::xu_eq30;
+  double fickian_a = 0;            // A of the Fickian law, D = A (h/2) V_max dt (0 = off)
   Vec2 body_force{};               // uniform body force on the fluid [m/s^2]
   double max_density_ratio = 0.5;  // blow-up guard: |rho / rho0 - 1| above this stops the run
   Vec2 gravity{};                  // on bodies only, as net weight (M - rho0 A) g (DESIGN 3.5) [m/s^2]

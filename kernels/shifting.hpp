@@ -6,7 +6,8 @@
 // walls), for fluid particles only. [DESIGN 3.12 fix] Next to a one-layer wall eq. 30 alone pushes
 // fluid toward the wall (the wall layer is thinner than the fluid's support), so for a fluid
 // particle with a boundary neighbour the wall-ward component of dr along the nearest boundary
-// neighbour's normal is removed.
+// neighbour's normal is limited so that it cannot bring the particle closer than
+// min_wall_distance (dx0) to the boundary's surface (shifting.cpp says why not removed outright).
 #include <cstdint>
 #include <span>
 
@@ -18,9 +19,29 @@ struct ShiftingIn {
   std::span<const uint8_t> kind;  // 0 = fluid
   VectorIn normal;                // boundary normals, pointing into the fluid
   double coefficient = 0;         // beta V_max dt [m]
+  double min_wall_distance = 0;   // wall-ward shifting stops this far from a boundary [m] (dx0)
 };
 
 // Writes dr for fluid particles and 0 for the others.
 void shifting_displacement(const PairContext& ctx, const ShiftingIn& in, VectorOut dr, BlockRange range);
+
+// Fickian shifting (Lind et al. 2012, with the anti-pairing term of Sun et al. 2017, "delta+-SPH"):
+//
+//   dr_i = -D sum_j omega_j (1 + R (W_ij / W(dx0))^n) grad_i W_ij,   R = 0.2, n = 4,
+//
+// over every neighbour (boundary particles included), the same wall-ward removal as above.
+// Unlike eq. 30 each term vanishes smoothly at the edge of the support (grad W and W do), so a
+// neighbour entering or leaving the support does not kick the particle, and the anti-pairing
+// term pushes apart particles closer than dx0 harder than the concentration gradient alone.
+struct FickianShiftingIn {
+  std::span<const uint8_t> kind;  // 0 = fluid
+  VectorIn normal;                // boundary normals, pointing into the fluid
+  double diffusivity = 0;         // D [m^2]: the caller's A (h / 2) V_max dt
+  double w_at_spacing = 0;        // W(dx0)
+  double anti_pairing = 0.2;      // R
+  double min_wall_distance = 0;   // wall-ward shifting stops this far from a boundary [m] (dx0)
+};
+void fickian_shifting_displacement(const PairContext& ctx, const FickianShiftingIn& in, VectorOut dr,
+                                   BlockRange range);
 
 }  // namespace ibsph::kernels

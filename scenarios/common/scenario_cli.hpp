@@ -41,6 +41,35 @@ inline void add_common_options(CLI::App& app, CommonOptions& o, double t_end, do
   app.add_flag("--quiet", o.run.quiet, "no progress line on stderr");
 }
 
+// Particle shifting: the law and its coefficient (section 3.9 of DESIGN; kernels/shifting.hpp).
+struct ShiftingOptions {
+  std::string law = "fickian";
+  double beta = 0;       // eq. 30
+  double fickian_a = 2;  // Fickian: D = A (h/2) V_max dt
+};
+
+inline void add_shifting_options(CLI::App& app, ShiftingOptions& o) {
+  app.add_option("--shifting", o.law, "particle shifting law: fickian (Lind/Sun, continuous) or xu (eq. 30)")
+      ->capture_default_str();
+  app.add_option("--beta", o.beta, "shifting coefficient of eq. 30 (--shifting xu) [-]")->capture_default_str();
+  app.add_option("--shifting-a", o.fickian_a, "Fickian shifting coefficient A, D = A (h/2) V_max dt [-]")
+      ->capture_default_str();
+}
+
+inline void apply_shifting_options(const ShiftingOptions& o, FluidParameters& p) {
+  if (o.law == "xu") {
+    p.shifting = ShiftingLaw::xu_eq30;
+  } else if (o.law == "fickian") {
+    p.shifting = ShiftingLaw::fickian;
+  } else {
+    throw std::invalid_argument("--shifting " + o.law + ": unknown law (fickian or xu)");
+  }
+  if (!(o.beta >= 0)) throw std::invalid_argument("--beta " + std::to_string(o.beta) + ": must be >= 0");
+  if (!(o.fickian_a >= 0)) throw std::invalid_argument("--shifting-a " + std::to_string(o.fickian_a) + ": must be >= 0");
+  p.beta = o.beta;
+  p.fickian_a = o.fickian_a;
+}
+
 // Checks shared by every scenario; throws std::invalid_argument naming the value and the rule.
 inline void validate_common(const CommonOptions& o) {
   if (o.method == "ib") {

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   // ---- numerics (paper section 6.1; DESIGN 4) ----------------------------------------------
   double dx = 1.0 / 6000;  // initial particle spacing dx0 [m]
   double c = 0.25;         // speed of sound [m/s]
-  double beta = 0.01;      // shifting coefficient (eq. 30)
+  scenario::ShiftingOptions shifting;  // the paper: eq. 30 with beta = 0.01; default Fickian (README)
+  shifting.beta = 0.01;
   double alpha = 0.5;      // time-step factor (eq. 29)
   double start_y = -1;     // [m]; < 0: start_y_over_height * H
 
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
   scenario::add_common_options(app, common, 70.0, 0.05, 5.0, "couette_migration_out");
   app.add_option("--dx", dx, "initial particle spacing dx0 [m]")->capture_default_str();
   app.add_option("--c", c, "speed of sound [m/s]")->capture_default_str();
-  app.add_option("--beta", beta, "particle shifting coefficient of eq. 30 [-]")->capture_default_str();
+  scenario::add_shifting_options(app, shifting);
   app.add_option("--alpha", alpha, "time-step factor of eq. 29 [-]")->capture_default_str();
   app.add_option("--nu", nu, "kinematic viscosity [m^2/s]")->capture_default_str();
   app.add_option("--rho-f", rho_f, "fluid density [kg/m^3]")->capture_default_str();
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
     p.mu = nu * rho_f;
     p.c = c;
     p.alpha = alpha;
-    p.beta = beta;
+    scenario::apply_shifting_options(shifting, p);
     const auto nx = std::lround(length / dx), ny = std::lround(height / dx);
     const double lx = double(nx) * dx;  // the periodic length holds a whole number of spacings
     FluidSimulation sim(p, SearchDomain{0, lx, -dx, height + dx, true, false});
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
         {"length_m", lx},                  {"radius_m", radius},      {"start_x_m", start_x},
         {"start_y_m", start_y},            {"wall_speed_m_s", wall_speed}, {"rho_f_kg_m3", rho_f},
         {"rho_s_kg_m3", rho_s},            {"nu_m2_s", nu},           {"dx_m", dx},
-        {"c_m_s", c},                      {"beta", beta},            {"alpha", alpha},
+        {"c_m_s", c},                      {"shifting", shifting.law}, {"beta", shifting.beta}, {"shifting_a", shifting.fickian_a},            {"alpha", alpha},
         {"reynolds_particle", 2 * wall_speed * radius * radius / (nu * height)},
         {"t_end_s", common.run.t_end},     {"output_interval_s", common.run.output_interval},
         {"snapshot_interval_s", common.run.snapshot_interval}};

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   // ---- numerics (paper section 6.2; DESIGN 4) ----------------------------------------------
   double dx = 1e-4;    // initial particle spacing dx0 [m]
   double c = 1.0;      // speed of sound [m/s]
-  double beta = 0.02;  // shifting coefficient (eq. 30)
+  scenario::ShiftingOptions shifting;  // the paper: eq. 30 with beta = 0.02; default Fickian (README)
+  shifting.beta = 0.02;
   double alpha = 0.5;  // time-step factor (eq. 29)
   double contact_range_dx = 2.0;   // body-wall contact range [dx0]
   double contact_weights = 10.0;   // contact force at touching, in net weights (M - rho_f A) g
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
   scenario::add_common_options(app, common, 0.8, 1e-3, 0.1, "falling_cylinder_out");
   app.add_option("--dx", dx, "initial particle spacing dx0 [m]")->capture_default_str();
   app.add_option("--c", c, "speed of sound [m/s]")->capture_default_str();
-  app.add_option("--beta", beta, "particle shifting coefficient of eq. 30 [-]")->capture_default_str();
+  scenario::add_shifting_options(app, shifting);
   app.add_option("--alpha", alpha, "time-step factor of eq. 29 [-]")->capture_default_str();
   app.add_option("--mu", mu, "dynamic viscosity [Pa s]")->capture_default_str();
   app.add_option("--rho-f", rho_f, "fluid density [kg/m^3]")->capture_default_str();
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
     p.mu = mu;
     p.c = c;
     p.alpha = alpha;
-    p.beta = beta;
+    scenario::apply_shifting_options(shifting, p);
     p.gravity = {0, -g};  // on the body only, as net weight (DESIGN 3.5)
     const double area = M_PI * radius * radius;
     const double net_weight = std::abs(rho_s - rho_f) * area * g;
@@ -100,7 +101,7 @@ int main(int argc, char** argv) {
         {"scenario", "falling_cylinder"}, {"method", common.method}, {"width_m", width},     {"height_m", height},
         {"radius_m", radius},             {"start_x_m", start_x},     {"start_y_m", start_y}, {"rho_f_kg_m3", rho_f},
         {"rho_s_kg_m3", rho_s},           {"mu_Pa_s", mu},            {"g_m_s2", g},          {"dx_m", dx},
-        {"c_m_s", c},                     {"beta", beta},             {"alpha", alpha},
+        {"c_m_s", c},                     {"shifting", shifting.law}, {"beta", shifting.beta}, {"shifting_a", shifting.fickian_a},             {"alpha", alpha},
         {"contact_range_m", p.contact.range}, {"contact_force_N_m", p.contact.force_scale},
         {"t_end_s", common.run.t_end},    {"output_interval_s", common.run.output_interval},
         {"snapshot_interval_s", common.run.snapshot_interval}};
