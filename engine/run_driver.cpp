@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "engine/atomic_file.hpp"
 #include "engine/npy_writer.hpp"
 #include "engine/parallel.hpp"
+#include "engine/vtk_writer.hpp"
 
 namespace ibsph {
 
@@ -116,6 +118,8 @@ int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann
 
   npy::RecordTable bodies = make_body_table();
   npy::RecordTable snapshots({{"index", 'i'}, {"step", 'l'}, {"t", 'f'}});
+  std::optional<vtk::SnapshotSeries> vtk_series;
+  if (settings.vtk) vtk_series.emplace(settings.out / "vtk");
   const auto snapshot = [&] {
     const auto index = static_cast<int32_t>(snapshots.rows());
     char name[64];
@@ -124,6 +128,7 @@ int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann
     snapshots.append({index, sim.steps(), sim.time()});
     snapshots.write(settings.out / "snapshots.npy");
     bodies.write(settings.out / "bodies.npy");
+    if (vtk_series) vtk_series->write(sim, index);
   };
   record_bodies(sim, bodies);
   snapshot();

@@ -8,6 +8,8 @@
 //   OUT/snapshots.npy   structured array, one row per snapshot: index, step, t [s]
 //   OUT/snapshots/particles_NNNNNN.npy  structured array, one row per particle: id, kind,
 //                       owner, x, y [m], vx, vy [m/s], rho [kg/m^3], p [Pa]
+//   OUT/vtk/            with settings.vtk, the same snapshots for ParaView (engine/vtk_writer.hpp):
+//                       particles_NNNNNN.vtp, bodies_NNNNNN.vtp, particles.pvd, bodies.pvd
 // Every file is written whole or not at all (temporary name, then rename).
 #include <filesystem>
 #include <string>
@@ -25,6 +27,7 @@ struct RunSettings {
   double snapshot_interval = 0;  // particle snapshots every this many seconds [s] (0 = none but the first and last)
   bool overwrite = false;        // allow a non-empty output folder
   bool quiet = false;            // no progress line
+  bool vtk = false;              // also write the snapshots as VTK files into OUT/vtk/
 };
 
 // Refuses (std::invalid_argument) an output folder that exists and is not empty unless

@@ -37,6 +37,9 @@ inline void add_common_options(CLI::App& app, CommonOptions& o, double t_end, do
       ->capture_default_str();
   app.add_option("--threads", o.threads, "OpenMP threads (0: OpenMP's default)")->capture_default_str();
   app.add_option("--method", o.method, "solid-boundary treatment of the bodies: direct or ib")->capture_default_str();
+  app.add_flag("--vtk", o.run.vtk,
+               "also write the snapshots for ParaView: OUT/vtk/particles_NNNNNN.vtp, bodies_NNNNNN.vtp, "
+               "particles.pvd, bodies.pvd");
   app.add_flag("--overwrite", o.run.overwrite, "write into a non-empty output folder");
   app.add_flag("--quiet", o.run.quiet, "no progress line on stderr");
 }

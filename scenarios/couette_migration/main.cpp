@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
         {"snapshot_interval_s", common.run.snapshot_interval}};
     const int status = run_to_end(sim, common.run, parameters);
     if (status == 0 && !common.run.quiet) {
-      std::fprintf(stderr, "wrote %s (bodies.npy, snapshots/, run.json)\n", common.run.out.c_str());
+      std::fprintf(stderr, "wrote %s (bodies.npy, snapshots/, run.json%s)\n", common.run.out.c_str(),
+                   common.run.vtk ? ", vtk/" : "");
     }
     return status;
   });
