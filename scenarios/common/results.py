@@ -1,6 +1,12 @@
-"""Reading a run folder and a reference file: shared by the scenarios' analysis scripts (numpy only)."""
+"""Reading run folders and reference files, comparing, checking and plotting: shared by the scenarios'
+analysis scripts (numpy; matplotlib for the figures).
+
+A run folder (see README, "Output folder") holds run.json, bodies.npy, snapshots.npy and
+snapshots/particles_NNNNNN.npy; nothing here depends on the engine beyond that layout.
+"""
 import json
 import os
+import sys
 
 import numpy as np
 
@@ -13,34 +19,235 @@ def load_reference_csv(path):
     return data[:, 0], data[:, 1]
 
 
-def load_run(run_dir, body=0):
-    """(run.json as a dict, bodies.npy rows of one body, a label 'method, dx0 = ...')."""
-    with open(os.path.join(run_dir, "run.json")) as f:
-        meta = json.load(f)
-    rows = np.load(os.path.join(run_dir, "bodies.npy"))
-    rows = rows[rows["body"] == body]
-    label = f'{meta["parameters"]["method"]}, dx0 = {meta["parameters"]["dx_m"]:.3g} m'
-    return meta, rows, label
+class Run:
+    """One output folder: meta (run.json), bodies (bodies.npy rows of one body), label."""
+
+    def __init__(self, run_dir, body=0):
+        self.dir = run_dir
+        with open(os.path.join(run_dir, "run.json")) as f:
+            self.meta = json.load(f)
+        self.parameters = self.meta["parameters"]
+        rows = np.load(os.path.join(run_dir, "bodies.npy"))
+        self.all_bodies = rows
+        self.bodies = rows[rows["body"] == body]
+        if len(self.bodies) == 0:
+            raise SystemExit(f"error: {run_dir}/bodies.npy has no rows for body {body}")
+        self.label = f'{self.parameters["method"]}, dx0 = {self.parameters["dx_m"]:.3g} m'
+
+    @property
+    def t(self):
+        return self.bodies["t"]
+
+    def snapshot(self, index=None):
+        """(index, t, particle records) of snapshot `index` (None: the last; negative: from the end)."""
+        table = np.load(os.path.join(self.dir, "snapshots.npy"))
+        if len(table) == 0:
+            raise SystemExit(f"error: {self.dir} has no snapshots")
+        position = len(table) - 1 if index is None else (index if index >= 0 else len(table) + index)
+        if not 0 <= position < len(table):
+            raise SystemExit(f"error: {self.dir} has snapshots 0 to {len(table) - 1}, not {index}")
+        row = table[position]
+        particles = np.load(os.path.join(self.dir, "snapshots", f"particles_{int(row['index']):06d}.npy"))
+        return int(row["index"]), float(row["t"]), particles
+
+    def body_states_at(self, t):
+        """{body: (x, y)} at time t, linear in time between the body records."""
+        out = {}
+        for k in np.unique(self.all_bodies["body"]):
+            rows = self.all_bodies[self.all_bodies["body"] == k]
+            out[int(k)] = (float(np.interp(t, rows["t"], rows["x"])), float(np.interp(t, rows["t"], rows["y"])))
+        return out
 
 
-def plot_against_reference(reference, reference_label, curves, xlabel, ylabel, out):
-    """A figure of run curves [(label, t, value)] over the reference points (t, value); returns False
-    without matplotlib."""
+def load_runs(run_dirs, body=0):
+    """Runs labelled by run.json's method and dx0; the folder name is added where labels repeat."""
+    runs = [Run(d, body) for d in run_dirs]
+    repeated = [sum(o.label == r.label for o in runs) > 1 for r in runs]
+    for r, rep in zip(runs, repeated):
+        if rep:
+            r.label += f" ({os.path.basename(os.path.normpath(r.dir))})"
+    return runs
+
+
+class Comparison:
+    """A run's quantity against a reference at the reference times the run covers.
+
+    deviation(run, ref) gives the compared number (e.g. (run - ref) / H, or relative); `max` and
+    `rms` are of its absolute value over the covered reference times."""
+
+    def __init__(self, t_ref, ref, t_run, run, deviation):
+        self.t_ref_all = t_ref
+        covered = (t_ref >= t_run[0]) & (t_ref <= t_run[-1])
+        self.t = t_ref[covered]
+        self.ref = ref[covered]
+        self.run = np.interp(self.t, t_run, run)
+        self.dev = deviation(self.run, self.ref)
+        self.n_covered, self.n_total = int(covered.sum()), len(t_ref)
+        self.run_start, self.run_end = float(t_run[0]), float(t_run[-1])
+        span = t_ref[-1] - t_ref[0]
+        overlap = min(self.run_end, t_ref[-1]) - max(self.run_start, t_ref[0])
+        self.fraction = max(0.0, min(1.0, overlap / span)) if span > 0 else float(self.n_covered == self.n_total)
+        self.max = float(np.max(np.abs(self.dev))) if len(self.dev) else float("nan")
+        self.rms = float(np.sqrt(np.mean(self.dev ** 2))) if len(self.dev) else float("nan")
+
+    def summary_text(self, what):
+        """'max ..., rms ...' of |deviation| (`what` names it), or that no reference time is covered."""
+        if not len(self.dev):
+            return "no reference time covered: no deviation"
+        return f"{what} at the {self.n_covered} covered reference times: max {self.max:.4f}, rms {self.rms:.4f}"
+
+    def coverage_text(self):
+        return (f"the run covers t = {self.run_start:.4g} to {self.run_end:.4g} s: {self.n_covered} of "
+                f"{self.n_total} reference times, {self.fraction:.1%} of the reference range "
+                f"{self.t_ref_all[0]:.4g} to {self.t_ref_all[-1]:.4g} s")
+
+
+def print_comparison(c, header, row):
+    """A table: header line, then row(t, run, ref, dev) for every covered reference time."""
+    print("  " + header)
+    for values in zip(c.t, c.run, c.ref, c.dev):
+        print("  " + row(*values))
+    print(f"  {c.coverage_text()}")
+
+
+def parse_bound(text):
+    """A check bound from the command line: a number, or 'off' to skip that check."""
+    if text.strip().lower() in ("off", "none"):
+        return None
+    value = float(text)
+    if not value >= 0:
+        raise ValueError(f"{text}: a bound must be >= 0 or 'off'")
+    return value
+
+
+def parse_times(text):
+    """Comma-separated times [s]."""
+    return [float(v) for v in text.split(",") if v.strip()]
+
+
+class Checker:
+    """Collects the outcome of --check; report() prints every violation and returns the exit code."""
+
+    def __init__(self):
+        self.failures = []
+        self.passed = []
+
+    def require(self, ok, what):
+        (self.passed if ok else self.failures).append(what)
+
+    def covers(self, run, t, what):
+        """The run must reach time t; records a failure (and returns False) if it does not."""
+        ok = run.t[0] <= t <= run.t[-1]
+        if not ok:
+            self.failures.append(f"{run.dir}: {what} needs t = {t:.4g} s, but the run covers only t = "
+                                 f"{run.t[0]:.4g} to {run.t[-1]:.4g} s (status {run.meta['status']})")
+        return ok
+
+    def report(self):
+        for what in self.passed:
+            print(f"check passed: {what}")
+        for what in self.failures:
+            print(f"CHECK FAILED: {what}", file=sys.stderr)
+        if self.failures:
+            print(f"check: {len(self.failures)} of {len(self.failures) + len(self.passed)} checks failed",
+                  file=sys.stderr)
+            return 1
+        print(f"check: all {len(self.passed)} checks passed")
+        return 0
+
+
+def _pyplot():
     try:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        return plt
     except ImportError:
-        return False
+        print("matplotlib not available: no figures", file=sys.stderr)
+        return None
+
+
+def plot_against_reference(reference, reference_label, curves, xlabel, ylabel, out, title=None):
+    """A figure of run curves [(label, t, value)] over the reference points (t, value); returns the
+    path written, or None without matplotlib."""
+    plt = _pyplot()
+    if plt is None:
+        return None
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(reference[0], reference[1], "ko", mfc="none", label=reference_label)
     for label, t, value in curves:
         ax.plot(t, value, label=label)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title)
     ax.legend()
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)
-    return True
+    return out
+
+
+def plot_snapshots(runs, index, colour, out, period_x=None):
+    """One panel per run of a particle snapshot: fluid particles coloured by `colour` ('speed' [m/s]
+    or 'p' [Pa], one colour scale for all panels), wall particles grey, body surface particles
+    dark grey, and each body's outline (a circle of run.json's radius_m about the body centre at the
+    snapshot's time; with period_x [m], also its periodic images). Returns the path, or None."""
+    plt = _pyplot()
+    if plt is None:
+        return None
+    from matplotlib.patches import Circle
+
+    shots = [r.snapshot(index) for r in runs]
+
+    def value(p):
+        return np.hypot(p["vx"], p["vy"]) if colour == "speed" else p["p"]
+
+    fluid_values = np.concatenate([value(p[p["kind"] == 0]) for _, _, p in shots])
+    if colour == "speed":
+        vmin, vmax, cmap = 0.0, float(np.max(fluid_values)) if len(fluid_values) else 1.0, "viridis"
+    else:  # pressure: the central 98 %, so that a few particles at a wall do not flatten the rest
+        vmin, vmax = (np.percentile(fluid_values, [1, 99]) if len(fluid_values) else (0.0, 1.0))
+        cmap = "coolwarm"
+    if not vmax > vmin:
+        vmax = vmin + 1e-12
+
+    all_x = np.concatenate([p["x"] for _, _, p in shots])
+    all_y = np.concatenate([p["y"] for _, _, p in shots])
+    width, height = np.ptp(all_x) or 1.0, np.ptp(all_y) or 1.0
+    wide = width > height
+    n = len(runs)
+    panel = (9.0, 9.0 * height / width) if wide else (5.0 * width / height, 5.0)
+    panel = (max(panel[0], 2.5), max(panel[1], 1.5))
+    fig, axes = plt.subplots(n if wide else 1, 1 if wide else n,
+                             figsize=(panel[0] * (1 if wide else n) + 1.2, (panel[1] + 1.0) * (n if wide else 1)),
+                             squeeze=False, layout="constrained")
+    axes = axes.ravel()
+    image = None
+    for ax, run, (k, t, p) in zip(axes, runs, shots):
+        dx = run.parameters["dx_m"]
+        points_per_m = 72.0 * (panel[0] if wide else panel[0] - 0.5) / width
+        size = max(0.02, (1.15 * dx * points_per_m) ** 2)  # a little over dx0: no gaps on a lattice
+        fluid, wall, body = p["kind"] == 0, p["kind"] == 1, p["kind"] == 2
+        image = ax.scatter(p["x"][fluid], p["y"][fluid], c=value(p[fluid]), s=size, marker="s", linewidths=0,
+                           cmap=cmap, vmin=vmin, vmax=vmax)
+        ax.scatter(p["x"][wall], p["y"][wall], s=size, marker="s", linewidths=0, color="0.6")
+        ax.scatter(p["x"][body], p["y"][body], s=size, marker="s", linewidths=0, color="0.35")
+        radius = run.parameters.get("radius_m")
+        if radius:
+            for cx, cy in run.body_states_at(t).values():
+                images = [0.0] if period_x is None else [-period_x, 0.0, period_x]
+                for shift in images:
+                    ax.add_patch(Circle((cx + shift, cy), radius, fill=False, color="k", lw=1.0))
+        ax.set_xlim(all_x.min() - dx, all_x.max() + dx)
+        ax.set_ylim(all_y.min() - dx, all_y.max() + dx)
+        ax.set_aspect("equal")
+        ax.set_title(f"{run.label}\nsnapshot {k}, t = {t:.4g} s", fontsize=9)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+    label = "|V| [m/s]" if colour == "speed" else "p [Pa]"
+    fig.colorbar(image, ax=list(axes), label=label, shrink=0.9)
+    fig.savefig(out, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    return out

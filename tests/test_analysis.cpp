@@ -1,0 +1,227 @@
+// The analysis scripts (scenarios/*/analyse.py) on real scenario output: a coarse, short
+// falling_cylinder run with --vtk, its figures, and --check passing on the run and failing on a
+// corrupted copy or on times the run does not reach; the Couette checks with their default
+// (acceptance) bounds on a run whose body record is replaced by the reference curve itself.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path_ = fs::temp_directory_path() / ("ibsph_analysis_" + std::to_string(::getpid()) + "_" +
+                                         std::to_string(std::random_device{}()) + "_" + std::to_string(counter++));
+    fs::create_directories(path_);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+// Built by appending: "'" + std::string trips a GCC 12 -Wrestrict false positive.
+std::string quoted(const std::string& s) {
+  std::string q(1, '\'');
+  q += s;
+  q += '\'';
+  return q;
+}
+std::string quoted(const fs::path& p) { return quoted(p.string()); }
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct Result {
+  int status = -1;  // exit status, -1 if killed
+  std::string out;  // stdout and stderr
+};
+
+// Runs a shell command with stdout and stderr captured into `log`.
+Result run(const std::string& command, const fs::path& log) {
+  const int rc = std::system((command + " > " + quoted(log) + " 2>&1").c_str());
+  Result r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = read_text(log);
+  return r;
+}
+
+std::string python() {
+  const std::string py = IBSPH_PYTHON;
+  if (py.empty()) FAIL("the analysis scripts need a python3 with numpy: configure with -DIBSPH_PYTHON=...");
+  return quoted(py);
+}
+
+std::string script(const std::string& scenario) {
+  return python() + " " + quoted(std::string(IBSPH_SOURCE_DIR) + "/scenarios/" + scenario + "/analyse.py");
+}
+
+// Runs a Python snippet (numpy available) that edits a run folder.
+void edit_with_numpy(const TempDir& dir, const std::string& code) {
+  const fs::path file = dir / "edit.py";
+  std::ofstream(file) << "import numpy as np\n" << code << "\n";
+  const Result r = run(python() + " " + quoted(file), dir / "edit.log");
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+}
+
+bool is_png(const fs::path& path) {
+  return fs::is_regular_file(path) && read_text(path).substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+}  // namespace
+
+TEST_CASE("analysis: coarse falling_cylinder run with --vtk, figures, --check on it and on a corrupted copy",
+          "[analysis]") {
+  TempDir dir;
+  const fs::path out = dir / "run";
+  {
+    // dx0 = 2.5e-4 m, t = 0 to 0.05 s: about 600 steps of 2e4 particles (~10 s on one core).
+    const Result r = run(quoted(std::string(IBSPH_FALLING_CYLINDER)) +
+                             " --dx 2.5e-4 --t-end 0.05 --snapshot-interval 0.025 --vtk --quiet --threads 1 --out " +
+                             quoted(out),
+                         dir / "run.log");
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+  }
+  for (const char* name : {"run.json", "bodies.npy", "snapshots/particles_000002.npy", "vtk/particles_000002.vtp",
+                           "vtk/bodies_000002.vtp", "vtk/particles.pvd", "vtk/bodies.pvd"}) {
+    INFO(name);
+    CHECK(fs::is_regular_file(out / name));
+  }
+  {  // the scenario's --vtk output equals its .npy output
+    const Result r = run(python() + " " + quoted(std::string(IBSPH_SOURCE_DIR) + "/tests/vtp_check.py") + " run " +
+                             quoted(out),
+                         dir / "vtp.log");
+    INFO(r.out);
+    CHECK(r.status == 0);
+  }
+
+  // Bounds for the short run: the reference points at 0.022 and 0.043 s (the run is 5.3 % and
+  // 1.1 % slow there), no peak-speed check (the cylinder is far from its terminal speed).
+  const std::string short_bounds = " --check --times 0.022,0.043 --v-tol 0.08 --peak-tol off";
+  {
+    const Result r = run(script("falling_cylinder") + " " + quoted(out) + short_bounds, dir / "a.log");
+    INFO(r.out);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("check: all 2 checks passed"));
+    CHECK_THAT(r.out, Catch::Contains("3 of 28 reference times"));
+    for (const fs::path& png : {out / "falling_v.png", out / "falling_snapshot_000002.png"}) {
+      INFO(png);
+      CHECK(is_png(png));
+      CHECK_THAT(r.out, Catch::Contains("wrote " + png.string()));
+    }
+  }
+  {  // the default (acceptance) bounds need times the run does not reach
+    const Result r = run(script("falling_cylinder") + " " + quoted(out) + " --check --no-figures", dir / "b.log");
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Catch::Contains("the velocity check needs t = 0.1 s, but the run covers only t = 0 to 0.05"));
+    CHECK_THAT(r.out, Catch::Contains("the peak-speed check (reference maximum) needs t = 0.5233 s"));
+  }
+  {  // the peak-speed bound itself: 0.028 m/s is far from 0.05575 m/s
+    const Result r = run(script("falling_cylinder") + " " + quoted(out) +
+                             " --check --no-figures --v-tol off --peak-time 0.05",
+                         dir / "c.log");
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Catch::Contains("CHECK FAILED: " + out.string() + ": peak fall speed 0.028"));
+  }
+  {  // a corrupted copy: the fall velocity 1.5 times too large
+    const fs::path bad = dir / "corrupted";
+    fs::copy(out, bad, fs::copy_options::recursive);
+    edit_with_numpy(dir, "b = np.load(" + quoted(bad / "bodies.npy") + ")\nb['vy'] *= 1.5\nnp.save(" +
+                             quoted(bad / "bodies.npy") + ", b)");
+    const Result r = run(script("falling_cylinder") + " " + quoted(bad) + short_bounds + " --no-figures", dir / "d.log");
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Catch::Contains("CHECK FAILED: " + bad.string() + ": v(0.043 s)"));
+    CHECK_THAT(r.out, Catch::Contains("check: 2 of 2 checks failed"));
+  }
+}
+
+TEST_CASE("analysis: couette_migration figures, and --check with the default bounds on the reference curve",
+          "[analysis]") {
+  TempDir dir;
+  const fs::path out = dir / "run";
+  {
+    const Result r = run(quoted(std::string(IBSPH_COUETTE_MIGRATION)) +
+                             " --dx 2.5e-4 --t-end 0.02 --snapshot-interval 0.01 --quiet --threads 1 --out " +
+                             quoted(out),
+                         dir / "run.log");
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+  }
+  {
+    const Result r = run(script("couette_migration") + " " + quoted(out) + " --snapshot 1 --colour p", dir / "a.log");
+    INFO(r.out);
+    CHECK(r.status == 0);
+    for (const fs::path& png : {out / "couette_y.png", out / "couette_snapshot_000001.png"}) {
+      INFO(png);
+      CHECK(is_png(png));
+      CHECK_THAT(r.out, Catch::Contains("wrote " + png.string()));
+    }
+  }
+  {  // 0.02 s does not reach the reference times
+    const Result r = run(script("couette_migration") + " " + quoted(out) + " --check --no-figures", dir / "b.log");
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Catch::Contains("needs t = 69.82 s, but the run covers only t = 0 to 0.02"));
+  }
+  // The run's body record replaced by the reference itself (sampled every 0.05 s from 0 to 70 s,
+  // linear between the reference points): the default bounds hold; 0.05 H higher, they do not.
+  const std::string reference = std::string(IBSPH_SOURCE_DIR) + "/scenarios/couette_migration/reference_feng2002_y.csv";
+  const auto replace_body_record = [&](const fs::path& run_dir, double offset_over_h) {
+    edit_with_numpy(dir, "import sys\nsys.path.insert(0, " + quoted(std::string(IBSPH_SOURCE_DIR) + "/scenarios/common") +
+                             ")\nfrom results import load_reference_csv\n"
+                             "ref = np.array(load_reference_csv(" + quoted(reference) + ")).T\n"
+                    "b = np.load(" + quoted(run_dir / "bodies.npy") + ")\n"
+                    "t = np.arange(0, 1401) * 0.05\n"
+                    "new = np.zeros(len(t), b.dtype)\n"
+                    "new['t'] = t\n"
+                    "new['y'] = np.interp(t, np.r_[0, ref[:, 0]], np.r_[0.0075, ref[:, 1]]) + " +
+                        std::to_string(offset_over_h) + " * 0.01\n"
+                    "new['x'] = b['x'][0]\n"
+                    "np.save(" + quoted(run_dir / "bodies.npy") + ", new)");
+  };
+  {
+    const fs::path good = dir / "reference_as_run";
+    fs::copy(out, good, fs::copy_options::recursive);
+    replace_body_record(good, 0.0);
+    const Result r = run(script("couette_migration") + " " + quoted(good) + " --check --no-figures", dir / "c.log");
+    INFO(r.out);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("17 of 17 reference times, 100.0% of the reference range"));
+    CHECK_THAT(r.out, Catch::Contains("check: all 2 checks passed"));
+  }
+  {
+    const fs::path bad = dir / "offset";
+    fs::copy(out, bad, fs::copy_options::recursive);
+    replace_body_record(bad, 0.05);
+    const Result r = run(script("couette_migration") + " " + quoted(bad) + " --check --no-figures", dir / "d.log");
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Catch::Contains("check: 2 of 2 checks failed"));
+    CHECK_THAT(r.out, Catch::Contains("max 0.0500 at t = "));
+  }
+}
