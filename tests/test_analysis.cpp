@@ -2,79 +2,11 @@
 // falling_cylinder run with --vtk, its figures, and --check passing on the run and failing on a
 // corrupted copy or on times the run does not reach; the Couette checks with their default
 // (acceptance) bounds on a run whose body record is replaced by the reference curve itself.
-#include <sys/wait.h>
-#include <unistd.h>
+#include "scenario_process.hpp"
 
-#include <atomic>
-#include <catch2/catch.hpp>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <random>
-#include <string>
-
-namespace fs = std::filesystem;
+using namespace ibsph::test_support;
 
 namespace {
-
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() / ("ibsph_analysis_" + std::to_string(::getpid()) + "_" +
-                                         std::to_string(std::random_device{}()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
-
-// Built by appending: "'" + std::string trips a GCC 12 -Wrestrict false positive.
-std::string quoted(const std::string& s) {
-  std::string q(1, '\'');
-  q += s;
-  q += '\'';
-  return q;
-}
-std::string quoted(const fs::path& p) { return quoted(p.string()); }
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-struct Result {
-  int status = -1;  // exit status, -1 if killed
-  std::string out;  // stdout and stderr
-};
-
-// Runs a shell command with stdout and stderr captured into `log`.
-Result run(const std::string& command, const fs::path& log) {
-  const int rc = std::system((command + " > " + quoted(log) + " 2>&1").c_str());
-  Result r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = read_text(log);
-  return r;
-}
-
-std::string python() {
-  const std::string py = IBSPH_PYTHON;
-  if (py.empty()) FAIL("the analysis scripts need a python3 with numpy: configure with -DIBSPH_PYTHON=...");
-  return quoted(py);
-}
-
-std::string script(const std::string& scenario) {
-  return python() + " " + quoted(std::string(IBSPH_SOURCE_DIR) + "/scenarios/" + scenario + "/analyse.py");
-}
 
 // Runs a Python snippet (numpy available) that edits a run folder.
 void edit_with_numpy(const TempDir& dir, const std::string& code) {
@@ -85,9 +17,6 @@ void edit_with_numpy(const TempDir& dir, const std::string& code) {
   REQUIRE(r.status == 0);
 }
 
-bool is_png(const fs::path& path) {
-  return fs::is_regular_file(path) && read_text(path).substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
-}
 
 }  // namespace
 

@@ -1,0 +1,83 @@
+#pragma once
+// What the tests that run scenario binaries and analysis scripts share: a temporary folder,
+// shell quoting, running a command with its output captured, the numpy interpreter.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+
+namespace ibsph::test_support {
+
+namespace fs = std::filesystem;
+
+
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path_ = fs::temp_directory_path() / ("ibsph_analysis_" + std::to_string(::getpid()) + "_" +
+                                         std::to_string(std::random_device{}()) + "_" + std::to_string(counter++));
+    fs::create_directories(path_);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+// Built by appending: "'" + std::string trips a GCC 12 -Wrestrict false positive.
+inline std::string quoted(const std::string& s) {
+  std::string q(1, '\'');
+  q += s;
+  q += '\'';
+  return q;
+}
+inline std::string quoted(const fs::path& p) { return quoted(p.string()); }
+
+inline std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct Result {
+  int status = -1;  // exit status, -1 if killed
+  std::string out;  // stdout and stderr
+};
+
+// Runs a shell command with stdout and stderr captured into `log`.
+inline Result run(const std::string& command, const fs::path& log) {
+  const int rc = std::system((command + " > " + quoted(log) + " 2>&1").c_str());
+  Result r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = read_text(log);
+  return r;
+}
+
+inline std::string python() {
+  const std::string py = IBSPH_PYTHON;
+  if (py.empty()) FAIL("the analysis scripts need a python3 with numpy: configure with -DIBSPH_PYTHON=...");
+  return quoted(py);
+}
+
+inline std::string script(const std::string& scenario) {
+  return python() + " " + quoted(std::string(IBSPH_SOURCE_DIR) + "/scenarios/" + scenario + "/analyse.py");
+}
+
+inline bool is_png(const fs::path& path) {
+  return fs::is_regular_file(path) && read_text(path).substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+}  // namespace ibsph::test_support
