@@ -228,13 +228,10 @@ void FluidSimulation::compute_time_step() {
   double dmin = search_.min_pair_distance();
   if (!std::isfinite(dmin)) dmin = params_.dx0;  // no pairs at all: a lone particle
   min_pair_distance_ = dmin;
-  // V_max over every particle (fluid, walls, bodies); max is exact on any thread count.
+  // V_max over every particle (fluid, walls, bodies); the same bits on any thread count.
   const auto vx = store_[f_.vx];
   const auto vy = store_[f_.vy];
-  double vmax2 = 0;
-  const int32_t n = store_.size();
-#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n >= min_particles_per_parallel_loop)
-  for (int32_t i = 0; i < n; ++i) vmax2 = std::max(vmax2, vx[i] * vx[i] + vy[i] * vy[i]);
+  const double vmax2 = parallel_max(store_.size(), 0.0, [&](int32_t i) { return vx[i] * vx[i] + vy[i] * vy[i]; });
   const double umax = params_.c + std::sqrt(vmax2);
   double dt = dmin / umax;  // eq. 29, acoustic limit
   if (params_.mu > 0) dt = std::min(dt, params_.rho0 * dmin * dmin / params_.mu);  // viscous limit
@@ -466,14 +463,15 @@ void FluidSimulation::advect_and_shift() {
     if (box.lx > 0) x[i] -= box.lx * std::floor((x[i] - domain_.x_min) * box.inv_lx);
     if (box.ly > 0) y[i] -= box.ly * std::floor((y[i] - domain_.y_min) * box.inv_ly);
   };
-  double vmax2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n >= min_particles_per_parallel_loop)
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (!is_fluid(kind[i])) continue;
     x[i] += dt * vx[i];  // eq. 28
     y[i] += dt * vy[i];
-    vmax2 = std::max(vmax2, vx[i] * vx[i] + vy[i] * vy[i]);
   }
+  // V_max over fluid particles, the same bits on any thread count (NaN if a velocity is NaN).
+  const double vmax2 =
+      parallel_max(n, 0.0, [&](int32_t i) { return is_fluid(kind[i]) ? vx[i] * vx[i] + vy[i] * vy[i] : 0.0; });
   if (params_.beta > 0 && vmax2 > 0) {
     // Eq. 30 at r^{n+1}, with the neighbour blocks of r^n: the step moves particles by about
     // 0.03 dx0, far inside the support, and pairs beyond it are dropped by the r < h test.

@@ -3,7 +3,9 @@
 // neighbour blocks with a static split, so a particle's sums are always done by one thread in
 // one order and results do not depend on the thread count.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "kernels/neighbour_blocks.hpp"
 
@@ -41,6 +43,32 @@ void for_each_block_range(int32_t n_blocks, Fn&& fn) {
 
 // The same threshold for loops over particles.
 inline constexpr int32_t min_particles_per_parallel_loop = min_blocks_per_parallel_pass * kernels::block_lanes;
+
+// max(a, b) that is commutative and associative on every input, so a reduction with it gives the
+// same bits whatever the thread count and the order of combination: NaN if either is NaN (one
+// canonical quiet NaN, whatever the payloads), +0 over -0.
+inline double nan_max(double a, double b) {
+  if (a != a || b != b) return std::numeric_limits<double>::quiet_NaN();
+  if (a == b) return std::signbit(a) ? b : a;
+  return a < b ? b : a;
+}
+
+// The largest value(i) over [0, n) (init if n = 0), NaN if any is NaN, on the threads of the
+// particle loops. Reductions in the engine are either exact like this one (max, min) or done
+// serially in particle order (sums): none depends on the thread count.
+template <class Fn>
+double parallel_max(int32_t n, double init, Fn&& value) {
+  double result = init;
+#pragma omp parallel if (n >= min_particles_per_parallel_loop)
+  {
+    double mine = init;
+#pragma omp for schedule(static) nowait
+    for (int32_t i = 0; i < n; ++i) mine = nan_max(mine, value(i));
+#pragma omp critical(ibsph_parallel_max)
+    result = nan_max(result, mine);
+  }
+  return result;
+}
 
 inline int max_threads() {
 #ifdef _OPENMP
