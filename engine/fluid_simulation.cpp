@@ -41,6 +41,7 @@ const FluidParameters& validated(const FluidParameters& p) {
   if (!(p.beta >= 0) || !std::isfinite(p.beta)) {
     throw std::invalid_argument("shifting coefficient beta must be non-negative, got " + fmt(p.beta));
   }
+  require_positive(p.dt_factor, "debug time-step factor", "");
   return p;
 }
 
@@ -235,7 +236,7 @@ void FluidSimulation::compute_time_step() {
   const double umax = params_.c + std::sqrt(vmax2);
   double dt = dmin / umax;  // eq. 29, acoustic limit
   if (params_.mu > 0) dt = std::min(dt, params_.rho0 * dmin * dmin / params_.mu);  // viscous limit
-  dt_ = params_.alpha * dt;
+  dt_ = params_.alpha * dt * params_.dt_factor;  // dt_factor: debug, 1 unless forced
 }
 
 void FluidSimulation::pass_boundary_kinematics() {

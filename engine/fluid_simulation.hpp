@@ -38,6 +38,8 @@ struct FluidParameters {
   double beta = 0;                 // shifting coefficient of eq. 30 (0 = off)
   Vec2 body_force{};               // uniform body force on the fluid [m/s^2]
   double max_density_ratio = 0.5;  // blow-up guard: |rho / rho0 - 1| above this stops the run
+  double dt_factor = 1;            // debug: multiplies the eq. 29 time step (1 = the method's dt;
+                                   // > 1 lets a test force an instability)
   Vec2 gravity{};                  // on bodies only, as net weight (M - rho0 A) g (DESIGN 3.5) [m/s^2]
   ContactModel contact{};          // body-wall repulsion (range 0 = off)
   kernels::RenormalisationParams renormalisation{};
