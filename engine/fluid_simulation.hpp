@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "engine/neighbour_search.hpp"
@@ -65,6 +66,9 @@ struct BlowUpError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+class CheckpointWriter;
+class CheckpointReader;
+
 class FluidSimulation {
  public:
   FluidSimulation(const FluidParameters& params, const SearchDomain& domain);
@@ -93,6 +97,19 @@ class FluidSimulation {
   [[nodiscard]] double last_dt() const { return dt_; }
   [[nodiscard]] int64_t steps() const { return steps_; }
   [[nodiscard]] FluidMonitor monitor() const;
+
+  // ---- checkpoints ---------------------------------------------------------------------------
+  // Appends everything carried from one step to the next: the parameters, walls and domain (to
+  // refuse a checkpoint of another case), every `state` field of the particle store in its current
+  // order (padding included; a field registered later is included automatically), the bodies'
+  // state, state at t^n, accelerations (the lagged ones eq. 13 uses), force, torque and contact
+  // force, and time, step count, last dt, smallest pair distance and whether a step was prepared.
+  // Scratch fields are recomputed inside a step before they are read and are not saved.
+  void save_state(CheckpointWriter& out) const;
+  // Restores what save_state wrote into a simulation built the same way (same parameters, same
+  // particles, walls and bodies added in the same order). Throws CheckpointError naming the first
+  // difference; the simulation is unchanged then. After it, step() continues bit-exactly.
+  void load_state(CheckpointReader& in);
 
   // ---- the pipeline, pass by pass (for the bench suite) -------------------------------------
   // Names of the passes of one stage, in order (DESIGN 3.10).
@@ -126,6 +143,8 @@ class FluidSimulation {
   void advect_and_shift();
   void compute_time_step();
   void check_state() const;
+  // Named numbers that identify the case (parameters, domain, walls, bodies) for checkpoints.
+  [[nodiscard]] std::vector<std::pair<std::string, double>> describe_case() const;
   [[nodiscard]] kernels::PairContext pair_context() const;
 
   FluidParameters params_;
@@ -151,6 +170,8 @@ class FluidSimulation {
   FieldId<double> bax_, bay_;                           // boundary particle acceleration
   FieldId<double> shift_x_, shift_y_;                   // eq. 30 displacement
 
+  // Carried from one step to the next, like the state fields and the bodies: whatever is added
+  // here must be saved and restored by save_state / load_state.
   double time_ = 0;
   double dt_ = 0;
   double min_pair_distance_ = 0;
