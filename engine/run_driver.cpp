@@ -1,14 +1,17 @@
 #include "engine/run_driver.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
 #include "engine/atomic_file.hpp"
+#include "engine/checkpoint.hpp"
 #include "engine/npy_writer.hpp"
 #include "engine/parallel.hpp"
 
@@ -55,36 +58,167 @@ void write_snapshot(const FluidSimulation& sim, const std::filesystem::path& pat
 
 class Progress {
  public:
-  Progress(bool quiet, double t_end) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), t_end_(t_end) {}
+  Progress(bool quiet, double t_start, double t_end)
+      : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), t_start_(t_start), t_end_(t_end) {}
   void update(const FluidSimulation& sim, bool force = false) {
     if (quiet_) return;
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     if (!force && since < (tty_ ? 0.5 : 5.0)) return;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0 ? double(sim.steps()) * sim.store().size() / elapsed : 0;
-    const double eta = sim.time() > 0 ? elapsed * (t_end_ - sim.time()) / sim.time() : 0;
+    const double rate = elapsed > 0 ? double(sim.steps() - steps_start_) * sim.store().size() / elapsed : 0;
+    const double done = sim.time() - t_start_;
+    const double eta = done > 0 ? elapsed * (t_end_ - sim.time()) / done : 0;
     std::fprintf(stderr, "%st = %.5f s / %.5f s, step %lld, dt = %.3e s, %.3g particle-steps/s, ETA %.0f s%s",
                  tty_ ? "\r" : "", sim.time(), t_end_, static_cast<long long>(sim.steps()), sim.last_dt(), rate,
                  std::max(0.0, eta), tty_ ? "   " : "\n");
     std::fflush(stderr);
     last_ = now;
   }
+  void start(const FluidSimulation& sim) { steps_start_ = sim.steps(); }
   void finish() {
     if (!quiet_ && tty_) std::fprintf(stderr, "\n");
   }
 
  private:
   bool quiet_, tty_;
-  double t_end_;
+  double t_start_, t_end_;
+  int64_t steps_start_ = 0;
   Clock::time_point start_ = Clock::now(), last_ = Clock::now();
 };
 
+// ---- SIGINT / SIGTERM ------------------------------------------------------------------------
+
+// Set by the handler, read by the run loop after each step. Writing a volatile sig_atomic_t is
+// all the handler does: async-signal-safe.
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void on_stop_signal(int signal_number) { stop_signal = signal_number; }
+
+// Installs the handler for the lifetime of a run and restores the previous dispositions after.
+// SA_RESETHAND: a second Ctrl-C while the checkpoint is being written kills the process at once
+// (the previous checkpoint, if any, stays whole: files are replaced atomically).
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART | SA_RESETHAND;
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+const char* signal_name(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "a signal"; }
+
+// ---- checkpoint payload ----------------------------------------------------------------------
+// [parameters JSON] [FluidSimulation::save_state] [driver state: next record, snapshot and
+// checkpoint times, wall seconds and resumes so far, the bodies and snapshots tables]
+
+std::filesystem::path checkpoint_path(const RunSettings& s) { return s.out / "checkpoint.bin"; }
+
+char type_code(const npy::ColumnValues& v) {
+  static constexpr char codes[] = {'f', 'i', 'l', 'u'};
+  return codes[v.index()];
+}
+
+void put_table(CheckpointWriter& out, const npy::RecordTable& table) {
+  out.put(uint64_t(table.rows()));
+  const auto columns = table.columns();
+  out.put(uint64_t(columns.size()));
+  for (const auto& c : columns) {
+    out.put_string(c.name);
+    out.put(type_code(c.values));
+    std::visit([&](auto values) { out.put_array(values); }, c.values);
+  }
+}
+
+// Fills `table` (empty, with the expected fields) with the rows of a table put by put_table.
+void get_table(CheckpointReader& in, npy::RecordTable& table, const std::string& what) {
+  const auto rows = std::size_t(in.get<uint64_t>());
+  const auto fields = in.get<uint64_t>();
+  const auto expected = table.columns();
+  if (fields != expected.size()) in.fail(what + " has " + std::to_string(fields) + " fields, expected " + std::to_string(expected.size()));
+  std::vector<std::vector<npy::RecordTable::Value>> cells(rows);
+  for (const auto& c : expected) {
+    const std::string name = in.get_string();
+    const char type = in.get<char>();
+    if (name != c.name || type != type_code(c.values)) in.fail(what + ": field '" + name + "' where '" + c.name + "' was expected");
+    std::visit(
+        [&](auto empty) {
+          using T = typename decltype(empty)::value_type;
+          std::vector<std::remove_const_t<T>> values(rows);
+          in.get_array(std::span<std::remove_const_t<T>>(values), what + " field '" + c.name + "'");
+          for (std::size_t r = 0; r < rows; ++r) cells[r].emplace_back(values[r]);
+        },
+        c.values);
+  }
+  table.reserve(rows);
+  for (const auto& row : cells) table.append(std::span<const npy::RecordTable::Value>(row));
+}
+
+// Reads the checkpoint and checks it was written for these parameters; the reader is left at the
+// solver's state.
+CheckpointReader open_checkpoint(const RunSettings& settings, const nlohmann::json& parameters) {
+  CheckpointReader in = read_checkpoint_file(checkpoint_path(settings));
+  const std::string stored = in.get_string();
+  const std::string current = parameters.dump();
+  if (stored == current) return in;
+  nlohmann::json old;
+  try {
+    old = nlohmann::json::parse(stored);
+  } catch (const nlohmann::json::exception&) {
+    in.fail("unreadable parameters");
+  }
+  if (old.is_object() && parameters.is_object() && old.value("scenario", "") != parameters.value("scenario", "")) {
+    in.fail("was written by the " + old.value("scenario", std::string("?")) + " scenario, not by " +
+            parameters.value("scenario", std::string("?")));
+  }
+  std::string diff;
+  int differences = 0;
+  const auto add = [&](const std::string& key, const nlohmann::json& was, const nlohmann::json& now) {
+    if (++differences > 4) return;  // the first few name the problem
+    if (!diff.empty()) diff += ", ";
+    diff += key + " = " + (was.is_null() ? "(absent)" : was.dump()) + " in the checkpoint, " +
+            (now.is_null() ? "(absent)" : now.dump()) + " now";
+  };
+  if (old.is_object() && parameters.is_object()) {
+    for (const auto& [key, was] : old.items()) {
+      const auto now = parameters.contains(key) ? parameters.at(key) : nlohmann::json();
+      if (was != now) add(key, was, now);
+    }
+    for (const auto& [key, now] : parameters.items()) {
+      if (!old.contains(key)) add(key, nullptr, now);
+    }
+  }
+  if (differences > 4) diff += " and " + std::to_string(differences - 4) + " more";
+  in.fail("was written with other parameters (" + (diff.empty() ? std::string("differ") : diff) +
+          "); resume with the flags of the interrupted run");
+}
+
 }  // namespace
 
-void prepare_output_folder(const RunSettings& settings) {
+void prepare_output_folder(const RunSettings& settings, const nlohmann::json& parameters) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  if (settings.resume) {
+    if (!fs::is_directory(settings.out, ec)) {
+      throw std::invalid_argument("--resume " + settings.out.string() + ": no such output folder");
+    }
+    (void)open_checkpoint(settings, parameters);
+    return;
+  }
   if (fs::exists(settings.out, ec)) {
     if (!fs::is_directory(settings.out, ec)) {
       throw std::invalid_argument("output folder " + settings.out.string() + " exists and is not a folder");
@@ -98,39 +232,95 @@ void prepare_output_folder(const RunSettings& settings) {
 
 int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann::json& parameters) {
   namespace fs = std::filesystem;
-  prepare_output_folder(settings);
-  fs::create_directories(settings.out / "snapshots");
+  if (!settings.resume) prepare_output_folder(settings, parameters);
+  const StopSignals signals;  // from here on SIGINT / SIGTERM stop the run after its current step
   const auto start = Clock::now();
+  npy::RecordTable bodies = make_body_table();
+  npy::RecordTable snapshots({{"index", 'i'}, {"step", 'l'}, {"t", 'f'}});
+  double next_record = settings.output_interval;
+  double next_snapshot = settings.snapshot_interval > 0 ? settings.snapshot_interval : INFINITY;
+  double next_checkpoint = settings.checkpoint_interval > 0 ? settings.checkpoint_interval : INFINITY;
+  double wall_seconds_before = 0;  // of the sessions before a resume
+  int64_t resumes = 0;
+  if (settings.resume) {
+    // Everything is read and checked before anything is written.
+    CheckpointReader in = open_checkpoint(settings, parameters);
+    sim.load_state(in);
+    next_record = in.get<double>();
+    next_snapshot = in.get<double>();
+    next_checkpoint = in.get<double>();
+    wall_seconds_before = in.get<double>();
+    resumes = in.get<int64_t>() + 1;
+    get_table(in, bodies, "the bodies table");
+    get_table(in, snapshots, "the snapshots table");
+    if (!in.at_end()) in.fail("has trailing bytes (written by another engine version?)");
+    // The checkpoint interval may change on a resume; the next one is counted from here then.
+    if (settings.checkpoint_interval <= 0) {
+      next_checkpoint = INFINITY;
+    } else if (!std::isfinite(next_checkpoint)) {
+      next_checkpoint = sim.time() + settings.checkpoint_interval;
+    }
+  }
+  const double t_start = sim.time();
+  const int64_t steps_start = sim.steps();
+
   nlohmann::json run{{"engine", "ibsph"},
                      {"engine_version", IBSPH_VERSION},
                      {"parameters", parameters},
                      {"threads", max_threads()},
+                     {"checkpoint_interval_s", settings.checkpoint_interval},
                      {"status", "running"},
                      {"particles", sim.store().size()},
                      {"fluid_particles", sim.fluid_count()},
                      {"bodies", sim.bodies().size()},
-                     {"steps", 0},
-                     {"wall_seconds", 0.0}};
+                     {"steps", sim.steps()},
+                     {"wall_seconds", wall_seconds_before}};
+  if (settings.resume) {
+    run["resumes"] = resumes;
+    run["resumed_from"] = {{"step", steps_start}, {"t", t_start}};
+  }
   const auto write_run = [&] { write_file_atomically(settings.out / "run.json", run.dump(2) + "\n"); };
-  write_run();
-
-  npy::RecordTable bodies = make_body_table();
-  npy::RecordTable snapshots({{"index", 'i'}, {"step", 'l'}, {"t", 'f'}});
+  const auto write_tables = [&] {
+    snapshots.write(settings.out / "snapshots.npy");
+    bodies.write(settings.out / "bodies.npy");
+  };
   const auto snapshot = [&] {
     const auto index = static_cast<int32_t>(snapshots.rows());
     char name[64];
     std::snprintf(name, sizeof name, "particles_%06d.npy", index);
     write_snapshot(sim, settings.out / "snapshots" / name);
     snapshots.append({index, sim.steps(), sim.time()});
-    snapshots.write(settings.out / "snapshots.npy");
-    bodies.write(settings.out / "bodies.npy");
+    write_tables();
   };
-  record_bodies(sim, bodies);
-  snapshot();
+  const auto wall_seconds = [&] {
+    return wall_seconds_before + std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  const auto write_checkpoint = [&] {
+    CheckpointWriter out;
+    out.put_string(parameters.dump());
+    sim.save_state(out);
+    out.put(next_record);
+    out.put(next_snapshot);
+    out.put(next_checkpoint);
+    out.put(wall_seconds());
+    out.put(resumes);
+    put_table(out, bodies);
+    put_table(out, snapshots);
+    write_checkpoint_file(checkpoint_path(settings), out);
+  };
 
-  Progress progress(settings.quiet, settings.t_end);
-  double next_record = settings.output_interval;
-  double next_snapshot = settings.snapshot_interval > 0 ? settings.snapshot_interval : INFINITY;
+  if (!settings.resume) {
+    fs::create_directories(settings.out / "snapshots");
+    fs::remove(checkpoint_path(settings));  // a stale one from an overwritten run
+    write_run();
+    record_bodies(sim, bodies);
+    snapshot();
+  } else {
+    write_run();
+  }
+
+  Progress progress(settings.quiet, t_start, settings.t_end);
+  progress.start(sim);
   int status = 0;
   try {
     while (sim.time() < settings.t_end) {
@@ -143,24 +333,60 @@ int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann
         snapshot();
         while (next_snapshot <= sim.time()) next_snapshot += settings.snapshot_interval;
       }
+      bool checkpointed = false;
+      if (sim.time() >= next_checkpoint) {
+        while (next_checkpoint <= sim.time()) next_checkpoint += settings.checkpoint_interval;
+        write_checkpoint();
+        checkpointed = true;
+      }
+      // The hidden test hook goes through the real signal path: handler, flag, check.
+      if (settings.debug_stop_after_steps > 0 && sim.steps() == settings.debug_stop_after_steps) std::raise(SIGINT);
+      if (const int sig = stop_signal; sig != 0) {
+        progress.finish();
+        write_tables();
+        if (!checkpointed) write_checkpoint();
+        char where[160];
+        std::snprintf(where, sizeof where, "interrupted by %s at step %lld, t = %.9g s", signal_name(sig),
+                      static_cast<long long>(sim.steps()), sim.time());
+        const std::string message = std::string(where) + ": checkpoint written to " +
+                                    checkpoint_path(settings).string() +
+                                    "; to continue, run the same command again with --resume " +
+                                    settings.out.string();
+        run["status"] = "interrupted";
+        run["error"] = message;
+        run["steps"] = sim.steps();
+        run["t_end_reached"] = sim.time();
+        run["wall_seconds"] = wall_seconds();
+        write_run();
+        std::cerr << message << "\n";
+        return 128 + sig;
+      }
       progress.update(sim);
     }
     progress.update(sim, true);
     progress.finish();
     if (snapshots.rows() == 0 || snapshots.column<double>("t").back() < sim.time()) snapshot();
+    std::error_code ec;
+    fs::remove(checkpoint_path(settings), ec);  // nothing left to resume
     run["status"] = "completed";
   } catch (const BlowUpError& e) {
     progress.finish();
     // The state in memory is the bad one; the last good snapshot is the previous file on disk.
-    bodies.write(settings.out / "bodies.npy");
+    write_tables();
+    char last[64];
+    std::snprintf(last, sizeof last, "particles_%06d.npy", static_cast<int>(snapshots.rows()) - 1);
+    const fs::path last_good = settings.out / "snapshots" / last;
+    const std::string message = std::string(e.what()) + "; last good snapshot: " + last_good.string() +
+                                " (step " + std::to_string(snapshots.column<int64_t>("step").back()) + ")";
     run["status"] = "blew up";
-    run["error"] = e.what();
-    std::cerr << "error: " << e.what() << "\n";
+    run["error"] = message;
+    run["last_good_snapshot"] = last_good.string();
+    std::cerr << "error: " << message << "\n";
     status = exit_blow_up;
   }
   run["steps"] = sim.steps();
   run["t_end_reached"] = sim.time();
-  run["wall_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
+  run["wall_seconds"] = wall_seconds();
   write_run();
   return status;
 }

@@ -8,7 +8,17 @@
 //   OUT/snapshots.npy   structured array, one row per snapshot: index, step, t [s]
 //   OUT/snapshots/particles_NNNNNN.npy  structured array, one row per particle: id, kind,
 //                       owner, x, y [m], vx, vy [m/s], rho [kg/m^3], p [Pa]
+//   OUT/checkpoint.bin  (engine/checkpoint.hpp) the solver's and the driver's whole state, written
+//                       every `checkpoint_interval` simulated seconds and when SIGINT or SIGTERM
+//                       stops the run; removed when the run completes
 // Every file is written whole or not at all (temporary name, then rename).
+//
+// A run stopped by SIGINT or SIGTERM finishes its step, writes the checkpoint (and bodies.npy,
+// snapshots.npy and run.json with status "interrupted") and returns 130 or 143. The same case built
+// again and run with `resume` continues from the checkpoint and appends to the same outputs: the
+// finished bodies.npy and snapshots have the bytes of an uninterrupted run. The results do not
+// depend on the thread count either, so a run may be resumed on another one.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -23,20 +33,32 @@ struct RunSettings {
   double t_end = 0;              // [s]
   double output_interval = 0;    // body records every this many seconds [s] (0 = every step)
   double snapshot_interval = 0;  // particle snapshots every this many seconds [s] (0 = none but the first and last)
+  double checkpoint_interval = 0;  // OUT/checkpoint.bin every this many simulated seconds [s] (0 = only on a signal)
   bool overwrite = false;        // allow a non-empty output folder
+  bool resume = false;           // continue the run in `out` from out/checkpoint.bin
   bool quiet = false;            // no progress line
+  int64_t debug_stop_after_steps = 0;  // debug (tests): raise SIGINT after this step (0 = off)
 };
 
-// Refuses (std::invalid_argument) an output folder that exists and is not empty unless
-// settings.overwrite, or that cannot be created. Call before building anything expensive.
-void prepare_output_folder(const RunSettings& settings);
+// Checks the output folder; call before building anything expensive. A new run: refuses
+// (std::invalid_argument) a path that is not a folder, or a folder that exists and is not empty
+// unless settings.overwrite. A resumed run: refuses (CheckpointError, an std::invalid_argument) a
+// missing, truncated, corrupted or foreign out/checkpoint.bin, or one written with other
+// `parameters` (the message names the keys that differ). Writes nothing.
+void prepare_output_folder(const RunSettings& settings, const nlohmann::json& parameters);
 
-// Outcome codes the scenario binaries return: 0 done, 3 numerical blow-up.
+// Outcome codes the scenario binaries return: 0 done, 3 numerical blow-up, 128 + the signal
+// number when stopped by SIGINT (130) or SIGTERM (143) with a checkpoint written.
 inline constexpr int exit_blow_up = 3;
+inline constexpr int exit_sigint = 130;
+inline constexpr int exit_sigterm = 143;
 
 // Steps `sim` to settings.t_end, recording as described above; `parameters` goes into run.json
-// under "parameters". Returns 0, or exit_blow_up after writing the last good snapshot and the
-// message (also printed on stderr).
+// under "parameters" and into the checkpoint. With settings.resume, `sim` must be built exactly as
+// for the interrupted run; its state, and the driver's, are then loaded from the checkpoint (a
+// mismatch is a CheckpointError, thrown before anything is written). Returns 0, exit_blow_up
+// after writing the last good snapshot and the message (also printed on stderr), or exit_sigint /
+// exit_sigterm after writing the checkpoint.
 int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann::json& parameters);
 
 }  // namespace ibsph

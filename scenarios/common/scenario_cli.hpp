@@ -1,10 +1,18 @@
 #pragma once
-// What every scenario binary shares: the run flags (output, end time, intervals, threads,
-// method) and the mapping of failures to exit codes (2 bad input, 3 blow-up, 1 anything else).
+// What every scenario binary shares: the run flags (output, end time, intervals, checkpoints,
+// resume, threads, method, debug), the input rules, and the mapping of failures to exit codes
+// (2 bad input, 3 blow-up, 130 / 143 stopped by SIGINT / SIGTERM with a checkpoint, 1 anything else).
+//
+// Every input rule lives in one helper below; a scenario calls them for its flags before anything
+// is built or written, and each failure is an std::invalid_argument whose message starts with the
+// flag and its value and states the rule ("--dx -0.001: must be positive and finite").
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -18,8 +26,10 @@ inline constexpr int exit_bad_input = 2;
 
 struct CommonOptions {
   RunSettings run;
-  int threads = 0;               // 0 = OpenMP's default
+  int threads = 0;                // 0 = OpenMP's default
   std::string method = "direct";  // solid-boundary treatment of the bodies
+  std::string resume;             // --resume DIR: continue the run in DIR
+  double debug_dt_factor = 1;     // debug: multiplies the eq. 29 time step
 };
 
 inline void add_common_options(CLI::App& app, CommonOptions& o, double t_end, double output_interval,
@@ -35,36 +45,126 @@ inline void add_common_options(CLI::App& app, CommonOptions& o, double t_end, do
   app.add_option("--snapshot-interval", o.run.snapshot_interval,
                  "interval of the particle snapshots [s] (0: first and last only)")
       ->capture_default_str();
+  app.add_option("--checkpoint-interval", o.run.checkpoint_interval,
+                 "write OUT/checkpoint.bin every this many simulated seconds [s] (0: only when stopped by "
+                 "SIGINT/SIGTERM)")
+      ->capture_default_str();
+  app.add_flag("--overwrite", o.run.overwrite, "write into a non-empty output folder (no effect with --resume)");
+  app.add_option("--resume", o.resume,
+                 "continue the interrupted run in DIR from DIR/checkpoint.bin: the run's command again, plus "
+                 "--resume DIR");
   app.add_option("--threads", o.threads, "OpenMP threads (0: OpenMP's default)")->capture_default_str();
   app.add_option("--method", o.method, "solid-boundary treatment of the bodies: direct or ib")->capture_default_str();
-  app.add_flag("--overwrite", o.run.overwrite, "write into a non-empty output folder");
   app.add_flag("--quiet", o.run.quiet, "no progress line on stderr");
+  app.add_option("--debug-dt-factor", o.debug_dt_factor,
+                 "debug: multiply the eq. 29 time step by this factor (> 1 makes the run unstable)")
+      ->capture_default_str()
+      ->group("Debug");
+  // Hidden (tests): raise SIGINT after this step, through the real signal handler.
+  app.add_option("--debug-stop-after-steps", o.run.debug_stop_after_steps)->group("");
 }
 
-// Checks shared by every scenario; throws std::invalid_argument naming the value and the rule.
-inline void validate_common(const CommonOptions& o) {
+// ---- one helper per rule ---------------------------------------------------------------------
+
+inline std::string format_value(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+[[noreturn]] inline void refuse(const std::string& flag, double value, const std::string& rule) {
+  throw std::invalid_argument(flag + " " + format_value(value) + ": " + rule);
+}
+
+inline void require_finite(const std::string& flag, double v) {
+  if (!std::isfinite(v)) refuse(flag, v, "must be finite");
+}
+inline void require_positive(const std::string& flag, double v) {
+  if (!(v > 0) || !std::isfinite(v)) refuse(flag, v, "must be positive and finite");
+}
+inline void require_non_negative(const std::string& flag, double v) {
+  if (!(v >= 0) || !std::isfinite(v)) refuse(flag, v, "must be >= 0 and finite");
+}
+inline void require_between(const std::string& flag, double v, double low, double high) {
+  if (!(v > low && v < high)) refuse(flag, v, "must lie in (" + format_value(low) + ", " + format_value(high) + ")");
+}
+
+// Checks shared by every scenario; resolves --resume DIR into the run settings (the output folder
+// becomes DIR; --out, if given, must name the same folder).
+inline void validate_common(const CLI::App& app, CommonOptions& o) {
   if (o.method == "ib") {
     throw std::invalid_argument(
         "--method ib: the immersed-boundary method is not implemented yet in this version; use --method direct");
   }
   if (o.method != "direct") throw std::invalid_argument("--method " + o.method + ": unknown method (direct or ib)");
-  if (!(o.run.t_end > 0)) throw std::invalid_argument("--t-end " + std::to_string(o.run.t_end) + ": must be positive");
-  if (!(o.run.output_interval >= 0)) {
-    throw std::invalid_argument("--output-interval " + std::to_string(o.run.output_interval) + ": must be >= 0");
+  require_positive("--t-end", o.run.t_end);
+  require_non_negative("--output-interval", o.run.output_interval);
+  require_non_negative("--snapshot-interval", o.run.snapshot_interval);
+  require_non_negative("--checkpoint-interval", o.run.checkpoint_interval);
+  if (o.threads < 0) refuse("--threads", o.threads, "must be >= 0");
+  require_positive("--debug-dt-factor", o.debug_dt_factor);
+  if (o.run.debug_stop_after_steps < 0) refuse("--debug-stop-after-steps", double(o.run.debug_stop_after_steps), "must be >= 0");
+  if (!o.resume.empty()) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (app.count("--out") > 0 && fs::weakly_canonical(o.run.out, ec) != fs::weakly_canonical(o.resume, ec)) {
+      throw std::invalid_argument("--out " + o.run.out.string() + ": differs from --resume " + o.resume +
+                                  "; a run resumes into its own folder (drop --out)");
+    }
+    o.run.out = o.resume;
+    o.run.resume = true;
   }
-  if (!(o.run.snapshot_interval >= 0)) {
-    throw std::invalid_argument("--snapshot-interval " + std::to_string(o.run.snapshot_interval) + ": must be >= 0");
-  }
-  if (o.threads < 0) throw std::invalid_argument("--threads " + std::to_string(o.threads) + ": must be >= 0");
 }
 
 // The body must be resolved by a few particles per radius for the surface ring and the fluid
 // around it to be meaningful (issue 9's rule); dx must be positive.
 inline void validate_resolution(double dx, double radius) {
-  if (!(dx > 0)) throw std::invalid_argument("--dx " + std::to_string(dx) + ": must be positive");
+  require_positive("--dx", dx);
   if (radius / dx < 4) {
-    throw std::invalid_argument("--dx " + std::to_string(dx) + ": only " + std::to_string(radius / dx) +
-                                " particles per radius; at least 4 are needed");
+    refuse("--dx", dx, "only " + format_value(radius / dx) + " particles per radius " + format_value(radius) +
+                           " m; at least 4 are needed");
+  }
+}
+
+// Where a body may start: its centre inside the domain [x0, x1] x [y0, y1] (x may be periodic,
+// then only y has walls), and its surface at least one spacing dx from every wall, so that the
+// ring of body particles and the wall's layer do not overlap.
+struct Box {
+  double x0, x1, y0, y1;
+  bool periodic_x = false;
+};
+inline void validate_body_placement(double cx, double cy, double radius, double dx, const Box& box) {
+  require_finite("--start-x", cx);
+  require_finite("--start-y", cy);
+  const std::string domain = "[" + format_value(box.x0) + ", " + format_value(box.x1) + "] x [" +
+                             format_value(box.y0) + ", " + format_value(box.y1) + "] m";
+  if (box.periodic_x ? !(cx >= box.x0 && cx < box.x1) : !(cx > box.x0 && cx < box.x1)) {
+    refuse("--start-x", cx, "the body's centre lies outside the domain " + domain);
+  }
+  if (!(cy > box.y0 && cy < box.y1)) refuse("--start-y", cy, "the body's centre lies outside the domain " + domain);
+  const std::string rule = "; its surface must be at least dx0 = " + format_value(dx) + " m from every wall";
+  const auto check_wall = [&](const char* flag, double centre, double wall, const char* axis) {
+    const double gap = std::abs(centre - wall) - radius;
+    if (gap < dx) {
+      refuse(flag, centre,
+             "the body (radius " + format_value(radius) + " m) " + (gap < 0 ? "overlaps" : "is closer than dx0 to") +
+                 " the wall at " + axis + " = " + format_value(wall) + " m" + rule);
+    }
+  };
+  if (!box.periodic_x) {
+    check_wall("--start-x", cx, box.x0, "x");
+    check_wall("--start-x", cx, box.x1, "x");
+  }
+  check_wall("--start-y", cy, box.y0, "y");
+  check_wall("--start-y", cy, box.y1, "y");
+}
+
+// A body in a periodic direction must be shorter than the period, with a spacing to spare, or it
+// would overlap its own periodic image. `flag` and `value` are what the user gave for the length.
+inline void validate_periodic_length(const std::string& flag, double value, double period, double body_size, double dx) {
+  if (!(period >= body_size + dx)) {
+    refuse(flag, value, "the periodic length " + format_value(period) + " m must exceed the body's size " +
+                            format_value(body_size) + " m by at least dx0 = " + format_value(dx) + " m");
   }
 }
 

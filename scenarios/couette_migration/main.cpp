@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   double length_over_height = 5;      // periodic length L / H
   double radius_over_height = 0.125;  // R / H
   double start_y_over_height = 0.75;  // initial centre height / H
-  double start_x = -1;                // initial centre x [m]; < 0: the middle of the channel
+  double start_x = 0;                 // initial centre x [m] (default: the middle of the channel)
   double wall_speed = 0.01;           // each wall's speed U_w / 2 [m/s]: top +, bottom -
   double rho_f = 1000;                // fluid density [kg/m^3]
   double rho_s = 1000;                // cylinder density [kg/m^3]: neutrally buoyant
@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   double c = 0.25;         // speed of sound [m/s]
   double beta = 0.01;      // shifting coefficient (eq. 30)
   double alpha = 0.5;      // time-step factor (eq. 29)
-  double start_y = -1;     // [m]; < 0: start_y_over_height * H
+  double start_y = 0;      // initial centre y [m] (default: start_y_over_height * H)
 
   CLI::App app{"Neutrally buoyant cylinder migrating in Couette flow (Hashemi, Fatehi & Manzari, section 6.1)"};
   scenario::CommonOptions common;
@@ -48,20 +48,28 @@ int main(int argc, char** argv) {
   app.add_option("--start-y", start_y, "initial centre y [m] (default: 0.75 H)");
 
   return scenario::guarded_main(app, argc, argv, [&] {
-    scenario::validate_common(common);
+    // ---- every input rule, before anything is built or written -------------------------------
+    scenario::validate_common(app, common);
+    scenario::require_positive("--height", height);
+    scenario::require_positive("--length", length_over_height);
+    scenario::require_positive("--radius", radius_over_height);
     const double length = length_over_height * height, radius = radius_over_height * height;
-    if (start_x < 0) start_x = 0.5 * length;
-    if (start_y < 0) start_y = start_y_over_height * height;
-    if (!(height > 0) || !(length > 0)) throw std::invalid_argument("--height/--length: must be positive");
     scenario::validate_resolution(dx, radius);
-    if (start_y - radius <= 0 || start_y + radius >= height || start_x < 0 || start_x >= length) {
-      throw std::invalid_argument("--start-x/--start-y (" + std::to_string(start_x) + ", " + std::to_string(start_y) +
-                                  ") m: the cylinder must lie inside the channel, clear of the walls");
-    }
-    prepare_output_folder(common.run);
-    set_threads(common.threads);
+    scenario::require_positive("--c", c);
+    scenario::require_between("--alpha", alpha, 0, 1);
+    scenario::require_non_negative("--beta", beta);
+    scenario::require_positive("--nu", nu);
+    scenario::require_positive("--rho-f", rho_f);
+    scenario::require_positive("--rho-s", rho_s);
+    scenario::require_finite("--wall-speed", wall_speed);
+    const auto nx = std::lround(length / dx), ny = std::lround(height / dx);
+    const double lx = double(nx) * dx;  // the periodic length holds a whole number of spacings
+    scenario::validate_periodic_length("--length", length_over_height, lx, 2 * radius, dx);
+    if (app.count("--start-x") == 0) start_x = 0.5 * length;
+    if (app.count("--start-y") == 0) start_y = start_y_over_height * height;
+    scenario::validate_body_placement(start_x, start_y, radius, dx, {0, lx, 0, height, true});
 
-    // ---- the fluid ---------------------------------------------------------------------------
+    // ---- the fluid parameters, and everything that identifies the run -----------------------
     FluidParameters p;
     p.dx0 = dx;
     p.rho0 = rho_f;
@@ -69,8 +77,18 @@ int main(int argc, char** argv) {
     p.c = c;
     p.alpha = alpha;
     p.beta = beta;
-    const auto nx = std::lround(length / dx), ny = std::lround(height / dx);
-    const double lx = double(nx) * dx;  // the periodic length holds a whole number of spacings
+    p.dt_factor = common.debug_dt_factor;
+    const nlohmann::json parameters{
+        {"scenario", "couette_migration"}, {"method", common.method}, {"height_m", height},
+        {"length_m", lx},                  {"radius_m", radius},      {"start_x_m", start_x},
+        {"start_y_m", start_y},            {"wall_speed_m_s", wall_speed}, {"rho_f_kg_m3", rho_f},
+        {"rho_s_kg_m3", rho_s},            {"nu_m2_s", nu},           {"dx_m", dx},
+        {"c_m_s", c},                      {"beta", beta},            {"alpha", alpha},
+        {"reynolds_particle", 2 * wall_speed * radius * radius / (nu * height)},
+        {"t_end_s", common.run.t_end},     {"output_interval_s", common.run.output_interval},
+        {"snapshot_interval_s", common.run.snapshot_interval}, {"debug_dt_factor", common.debug_dt_factor}};
+    prepare_output_folder(common.run, parameters);
+    set_threads(common.threads);
     FluidSimulation sim(p, SearchDomain{0, lx, -dx, height + dx, true, false});
 
     // ---- walls: one layer each at y = 0 and y = H, sliding along themselves ----------------
@@ -93,15 +111,6 @@ int main(int argc, char** argv) {
       }
 
     // ---- the run ----------------------------------------------------------------------------
-    const nlohmann::json parameters{
-        {"scenario", "couette_migration"}, {"method", common.method}, {"height_m", height},
-        {"length_m", lx},                  {"radius_m", radius},      {"start_x_m", start_x},
-        {"start_y_m", start_y},            {"wall_speed_m_s", wall_speed}, {"rho_f_kg_m3", rho_f},
-        {"rho_s_kg_m3", rho_s},            {"nu_m2_s", nu},           {"dx_m", dx},
-        {"c_m_s", c},                      {"beta", beta},            {"alpha", alpha},
-        {"reynolds_particle", 2 * wall_speed * radius * radius / (nu * height)},
-        {"t_end_s", common.run.t_end},     {"output_interval_s", common.run.output_interval},
-        {"snapshot_interval_s", common.run.snapshot_interval}};
     const int status = run_to_end(sim, common.run, parameters);
     if (status == 0 && !common.run.quiet) {
       std::fprintf(stderr, "wrote %s (bodies.npy, snapshots/, run.json)\n", common.run.out.c_str());

@@ -49,17 +49,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   return scenario::guarded_main(app, argc, argv, [&] {
-    scenario::validate_common(common);
-    if (!(width > 0) || !(height > 0)) throw std::invalid_argument("--width/--height: the box must have a positive size");
+    // ---- every input rule, before anything is built or written -------------------------------
+    scenario::validate_common(app, common);
+    scenario::require_positive("--width", width);
+    scenario::require_positive("--height", height);
+    scenario::require_positive("--radius", radius);
     scenario::validate_resolution(dx, radius);
-    if (start_x - radius <= 0 || start_x + radius >= width || start_y - radius <= 0 || start_y + radius >= height) {
-      throw std::invalid_argument("--start-x/--start-y (" + std::to_string(start_x) + ", " + std::to_string(start_y) +
-                                  ") m: the cylinder must lie inside the box, clear of the walls");
-    }
-    prepare_output_folder(common.run);
-    set_threads(common.threads);
+    scenario::require_positive("--c", c);
+    scenario::require_between("--alpha", alpha, 0, 1);
+    scenario::require_non_negative("--beta", beta);
+    scenario::require_positive("--mu", mu);
+    scenario::require_positive("--rho-f", rho_f);
+    scenario::require_positive("--rho-s", rho_s);
+    scenario::require_finite("--g", g);
+    scenario::require_non_negative("--contact-range", contact_range_dx);
+    scenario::require_non_negative("--contact-force", contact_weights);
+    scenario::validate_body_placement(start_x, start_y, radius, dx, {0, width, 0, height});
 
-    // ---- the fluid ---------------------------------------------------------------------------
+    // ---- the fluid parameters, and everything that identifies the run -----------------------
     FluidParameters p;
     p.dx0 = dx;
     p.rho0 = rho_f;
@@ -67,10 +74,21 @@ int main(int argc, char** argv) {
     p.c = c;
     p.alpha = alpha;
     p.beta = beta;
+    p.dt_factor = common.debug_dt_factor;
     p.gravity = {0, -g};  // on the body only, as net weight (DESIGN 3.5)
     const double area = M_PI * radius * radius;
     const double net_weight = std::abs(rho_s - rho_f) * area * g;
     p.contact = {contact_range_dx * dx, contact_weights * net_weight};
+    const nlohmann::json parameters{
+        {"scenario", "falling_cylinder"}, {"method", common.method}, {"width_m", width},     {"height_m", height},
+        {"radius_m", radius},             {"start_x_m", start_x},     {"start_y_m", start_y}, {"rho_f_kg_m3", rho_f},
+        {"rho_s_kg_m3", rho_s},           {"mu_Pa_s", mu},            {"g_m_s2", g},          {"dx_m", dx},
+        {"c_m_s", c},                     {"beta", beta},             {"alpha", alpha},
+        {"contact_range_m", p.contact.range}, {"contact_force_N_m", p.contact.force_scale},
+        {"t_end_s", common.run.t_end},    {"output_interval_s", common.run.output_interval},
+        {"snapshot_interval_s", common.run.snapshot_interval}, {"debug_dt_factor", common.debug_dt_factor}};
+    prepare_output_folder(common.run, parameters);
+    set_threads(common.threads);
     FluidSimulation sim(p, SearchDomain{-dx, width + dx, -dx, height + dx, false, false});
 
     // ---- walls: one layer of boundary particles on each side, corners on the horizontal walls --
@@ -96,14 +114,6 @@ int main(int argc, char** argv) {
       }
 
     // ---- the run ----------------------------------------------------------------------------
-    const nlohmann::json parameters{
-        {"scenario", "falling_cylinder"}, {"method", common.method}, {"width_m", width},     {"height_m", height},
-        {"radius_m", radius},             {"start_x_m", start_x},     {"start_y_m", start_y}, {"rho_f_kg_m3", rho_f},
-        {"rho_s_kg_m3", rho_s},           {"mu_Pa_s", mu},            {"g_m_s2", g},          {"dx_m", dx},
-        {"c_m_s", c},                     {"beta", beta},             {"alpha", alpha},
-        {"contact_range_m", p.contact.range}, {"contact_force_N_m", p.contact.force_scale},
-        {"t_end_s", common.run.t_end},    {"output_interval_s", common.run.output_interval},
-        {"snapshot_interval_s", common.run.snapshot_interval}};
     const int status = run_to_end(sim, common.run, parameters);
     if (status == 0 && !common.run.quiet) {
       std::fprintf(stderr, "wrote %s (bodies.npy, snapshots/, run.json)\n", common.run.out.c_str());
