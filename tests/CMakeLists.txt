@@ -9,7 +9,11 @@ target_link_libraries(ibsph_tests PRIVATE ibsph_engine Catch2::Catch2)
 target_compile_definitions(ibsph_tests PRIVATE
   IBSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IBSPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
-  IBSPH_PYTHON="${IBSPH_PYTHON}")
+  IBSPH_PYTHON="${IBSPH_PYTHON}"
+  IBSPH_FALLING_CYLINDER="$<TARGET_FILE:falling_cylinder>"
+  IBSPH_COUETTE_MIGRATION="$<TARGET_FILE:couette_migration>")
+# The reliability tests drive the scenario binaries.
+add_dependencies(ibsph_tests falling_cylinder couette_migration)
 # ctest -j2 runs two test processes on the 2-core machines: one OpenMP thread each, passive
 # waiting, so that busy-waiting threads never fight over the cores (tests that compare thread
 # counts set them explicitly).

@@ -1,0 +1,555 @@
+// Reliability of the scenario binaries (issue "Reliability"): bad input is refused with exit code 2
+// before anything is written; a forced blow-up exits 3 and leaves a loadable last good snapshot; a
+// run stopped by SIGINT, SIGTERM or SIGKILL and resumed from its checkpoint ends with the bytes of
+// an uninterrupted run; and the bytes do not depend on the thread count. The binaries are run as
+// child processes (posix_spawn), with coarse, short cases of a few seconds each; the checkpoint
+// round trip is also tested on the library directly.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <random>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/checkpoint.hpp"
+#include "engine/fluid_simulation.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using namespace ibsph;
+
+namespace {
+
+const std::string falling_cylinder = IBSPH_FALLING_CYLINDER;
+const std::string couette_migration = IBSPH_COUETTE_MIGRATION;
+
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path_ = fs::temp_directory_path() / ("ibsph_rel_" + std::to_string(::getpid()) + "_" +
+                                         std::to_string(std::random_device{}()) + "_" + std::to_string(counter++));
+    fs::create_directories(path_);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  REQUIRE(in.good());
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Every entry below `root` (relative path -> bytes; folders map to "<dir>"): a folder's whole content.
+std::map<std::string, std::string> tree(const fs::path& root) {
+  std::map<std::string, std::string> out;
+  if (!fs::exists(root)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    out[fs::relative(e.path(), root).string()] = e.is_directory() ? "<dir>" : read_bytes(e.path());
+  }
+  return out;
+}
+
+// A child process running `binary args...`, stdout to /dev/null, stderr to `stderr_path`.
+pid_t spawn(const std::string& binary, const std::vector<std::string>& args, const fs::path& stderr_path) {
+  std::vector<std::string> all{binary};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  REQUIRE(rc == 0);
+  return pid;
+}
+
+struct Outcome {
+  int exit_code = -1;  // -1 if killed by a signal
+  int signal = 0;      // the signal that killed it, 0 if it exited
+  std::string stderr_text;
+};
+
+Outcome wait_for(pid_t pid, const fs::path& stderr_path) {
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) REQUIRE(errno == EINTR);
+  Outcome o;
+  if (WIFEXITED(status)) o.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
+  o.stderr_text = read_bytes(stderr_path);
+  return o;
+}
+
+Outcome run(const std::string& binary, const std::vector<std::string>& args, const TempDir& scratch) {
+  static std::atomic<int> counter{0};
+  const fs::path err = scratch / ("stderr_" + std::to_string(counter++) + ".txt");
+  return wait_for(spawn(binary, args, err), err);
+}
+
+std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// Runs a Python script against numpy; true if it exits 0.
+bool numpy_check(const TempDir& dir, const std::string& body) {
+  const std::string python = IBSPH_PYTHON;
+  if (python.empty()) FAIL("numpy is required to read the output back: configure with -DIBSPH_PYTHON=<python3 with numpy>");
+  const fs::path script = dir / "check.py";
+  std::ofstream(script) << "import json, sys\nimport numpy as np\n\n"
+                           "def expect(ok, what):\n"
+                           "    if not ok:\n"
+                           "        sys.stderr.write('numpy check failed: ' + what + '\\n')\n"
+                           "        sys.exit(1)\n\n"
+                        << body << "\n";
+  const std::string command = "'" + python + "' '" + script.string() + "'";
+  return std::system(command.c_str()) == 0;
+}
+
+nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(read_bytes(path)); }
+
+// Waits (polling) until `path` exists or the child has exited; false if it exited first.
+bool wait_for_file(const fs::path& path, pid_t child) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(path)) return true;
+    siginfo_t info{};
+    if (waitid(P_PID, id_t(child), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == child) {
+      return false;  // exited (and still waitable)
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  FAIL("timed out waiting for " << path);
+  return false;
+}
+
+int random_between(int low, int high) {
+  static std::mt19937 rng{std::random_device{}()};
+  return std::uniform_int_distribution<int>(low, high)(rng);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The outputs that must be the same bytes as an uninterrupted run: the body series, the snapshot
+// index and every particle snapshot.
+void require_same_outputs(const fs::path& got, const fs::path& reference) {
+  REQUIRE(read_bytes(got / "bodies.npy") == read_bytes(reference / "bodies.npy"));
+  REQUIRE(read_bytes(got / "snapshots.npy") == read_bytes(reference / "snapshots.npy"));
+  REQUIRE(tree(got / "snapshots") == tree(reference / "snapshots"));
+}
+
+// Coarse, short cases: a few seconds of CPU each.
+const std::vector<std::string> falling_case{"--dx", "2.5e-4", "--t-end", "0.01", "--snapshot-interval", "0.004", "--quiet"};
+const std::vector<std::string> couette_case{"--dx",   "2.5e-4", "--t-end",           "0.03",
+                                            "--output-interval", "0.001", "--snapshot-interval", "0.01", "--quiet"};
+
+}  // namespace
+
+TEST_CASE("reliability: bad input exits 2 with a message naming the value, and writes nothing", "[reliability]") {
+  const auto t0 = std::chrono::steady_clock::now();
+  TempDir dir;
+  // A folder from an earlier run: every refused run below must leave it exactly as it is.
+  const fs::path pre = dir / "earlier_run";
+  fs::create_directories(pre / "snapshots");
+  std::ofstream(pre / "notes.txt") << "results of an earlier run\n";
+  std::ofstream(pre / "snapshots" / "particles_000000.npy") << "not really a snapshot";
+  const auto pre_tree = tree(pre);
+  const fs::path missing = dir / "does_not_exist";
+
+  // A real checkpoint, for the resume cases: a coarse Couette run stopped after its first step.
+  const fs::path interrupted = dir / "interrupted";
+  const std::vector<std::string> couette_short{"--dx", "2.5e-4", "--t-end", "0.01", "--quiet"};
+  const Outcome stopped = run(couette_migration, couette_short + std::vector<std::string>{"--out", interrupted.string(), "--debug-stop-after-steps", "1"}, dir);
+  REQUIRE(stopped.exit_code == 130);
+  REQUIRE(fs::exists(interrupted / "checkpoint.bin"));
+  const fs::path corrupted = dir / "corrupted";
+  fs::copy(interrupted, corrupted, fs::copy_options::recursive);
+  {
+    std::fstream f(corrupted / "checkpoint.bin", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(5000);
+    f.put('\x55');
+  }
+  const auto interrupted_tree = tree(interrupted);
+  const auto corrupted_tree = tree(corrupted);
+
+  struct Case {
+    const std::string* binary;
+    std::vector<std::string> args;
+    std::string expected;  // in the message: the flag and the value as given, or the rule's subject
+  };
+  const std::vector<std::string> into_pre{"--out", pre.string(), "--overwrite", "--quiet"};
+  const auto fc = [&](std::vector<std::string> a, std::string e) { return Case{&falling_cylinder, a + into_pre, e}; };
+  const auto cm = [&](std::vector<std::string> a, std::string e) { return Case{&couette_migration, a + into_pre, e}; };
+  const std::vector<Case> cases{
+      // spacing, resolution, physical constants, sizes
+      fc({"--dx", "-1e-4"}, "--dx -0.0001: must be positive"),
+      fc({"--dx", "5e-4"}, "--dx 0.0005: only 2.5 particles per radius"),
+      fc({"--dx", "abc"}, "--dx = abc"),
+      fc({"--rho-f", "0"}, "--rho-f 0: must be positive"),
+      fc({"--rho-s", "-1250"}, "--rho-s -1250: must be positive"),
+      fc({"--mu", "-0.01"}, "--mu -0.01: must be positive"),
+      fc({"--c", "0"}, "--c 0: must be positive"),
+      fc({"--radius", "0"}, "--radius 0: must be positive"),
+      fc({"--width", "-0.02"}, "--width -0.02: must be positive"),
+      fc({"--height", "0"}, "--height 0: must be positive"),
+      fc({"--alpha", "1.5"}, "--alpha 1.5: must lie in (0, 1)"),
+      fc({"--g", "inf"}, "--g inf: must be finite"),
+      cm({"--nu", "0"}, "--nu 0: must be positive"),
+      cm({"--height", "-0.01"}, "--height -0.01: must be positive"),
+      cm({"--radius", "-0.125"}, "--radius -0.125: must be positive"),
+      cm({"--wall-speed", "nan"}, "--wall-speed nan: must be finite"),
+      cm({"--length", "0.1"}, "--length 0.1: the periodic length 0.001 m must exceed the body's size"),
+      // where the body starts
+      fc({"--start-x", "0.03"}, "--start-x 0.03: the body's centre lies outside the domain"),
+      fc({"--start-y", "0.0012"}, "--start-y 0.0012: the body (radius 0.00125 m) overlaps the wall at y = 0 m"),
+      cm({"--start-y", "0.0099"}, "--start-y 0.0099: the body (radius 0.00125 m) overlaps the wall at y = 0.01 m"),
+      cm({"--start-x", "-0.01"}, "--start-x -0.01: the body's centre lies outside the domain"),
+      // run flags
+      fc({"--t-end", "nan"}, "--t-end nan: must be positive"),
+      fc({"--output-interval", "-1"}, "--output-interval -1: must be >= 0"),
+      fc({"--checkpoint-interval", "-0.5"}, "--checkpoint-interval -0.5: must be >= 0"),
+      fc({"--threads", "-2"}, "--threads -2: must be >= 0"),
+      fc({"--debug-dt-factor", "0"}, "--debug-dt-factor 0: must be positive"),
+      fc({"--bogus-flag", "1"}, "--bogus-flag"),
+      cm({"--method", "sph-magic"}, "--method sph-magic: unknown method"),
+      // output folder
+      {&falling_cylinder, {"--out", pre.string(), "--quiet"}, "output folder " + pre.string() + " exists and is not empty"},
+      {&falling_cylinder, {"--out", (pre / "notes.txt").string(), "--quiet"}, "notes.txt exists and is not a folder"},
+      // resume
+      {&falling_cylinder, {"--resume", missing.string(), "--quiet"}, "--resume " + missing.string() + ": no such output folder"},
+      {&falling_cylinder, {"--resume", pre.string(), "--quiet"}, pre.string() + "/checkpoint.bin: no such file"},
+      {&couette_migration, couette_short + std::vector<std::string>{"--resume", interrupted.string(), "--c", "0.5"}, "c_m_s = 0.25 in the checkpoint, 0.5 now"},
+      {&falling_cylinder, {"--dx", "2.5e-4", "--t-end", "0.01", "--resume", interrupted.string(), "--quiet"}, "written by the couette_migration scenario, not by falling_cylinder"},
+      {&couette_migration, couette_short + std::vector<std::string>{"--resume", interrupted.string(), "--out", pre.string()}, "--out " + pre.string() + ": differs from --resume"},
+      {&couette_migration, couette_short + std::vector<std::string>{"--resume", interrupted.string(), "--beta", "0.02"}, "beta = 0.01 in the checkpoint, 0.02 now"},
+      {&couette_migration, couette_short + std::vector<std::string>{"--resume", corrupted.string()}, "payload hash mismatch"},
+  };
+  int refused = 0;
+  for (const auto& c : cases) {
+    std::string command = fs::path(*c.binary).filename().string();
+    for (const auto& a : c.args) command += " " + a;
+    INFO(command);
+    const Outcome o = run(*c.binary, c.args, dir);
+    INFO("stderr: " << o.stderr_text);
+    CHECK(o.exit_code == 2);
+    CHECK_THAT(o.stderr_text, Contains(c.expected));
+    CHECK(tree(pre) == pre_tree);
+    CHECK(!fs::exists(missing));
+    CHECK(tree(interrupted) == interrupted_tree);
+    CHECK(tree(corrupted) == corrupted_tree);
+    refused += (o.exit_code == 2) ? 1 : 0;
+  }
+  // Not one of the rules above: the immersed-boundary method is refused until it is implemented.
+  const Outcome ib = run(falling_cylinder, std::vector<std::string>{"--method", "ib"} + into_pre, dir);
+  CHECK(ib.exit_code == 2);
+  CHECK_THAT(ib.stderr_text, Contains("--method ib"));
+  CHECK(tree(pre) == pre_tree);
+  std::printf("bad input: %d of %zu distinct bad inputs refused with exit code 2, nothing written (%.1f s)\n", refused,
+              cases.size(), seconds_since(t0));
+  REQUIRE(refused == int(cases.size()));
+}
+
+TEST_CASE("reliability: a forced blow-up exits 3 naming step, time and particle, and the last good snapshot loads",
+          "[reliability]") {
+  const auto t0 = std::chrono::steady_clock::now();
+  TempDir dir;
+  const fs::path out = dir / "out";
+  // Four times the eq. 29 time step: the acoustic CFL number is 2, the run blows up in a few steps.
+  const Outcome o = run(falling_cylinder,
+                        {"--dx", "2.5e-4", "--t-end", "0.01", "--snapshot-interval", "1e-4", "--debug-dt-factor", "4",
+                         "--out", out.string(), "--quiet"},
+                        dir);
+  INFO("stderr: " << o.stderr_text);
+  REQUIRE(o.exit_code == 3);
+  const std::regex message(R"(blow-up at step (\d+), t = ([0-9.e+-]+) s: particle id (\d+) \((fluid|boundary)\) at \()");
+  std::smatch m;
+  REQUIRE(std::regex_search(o.stderr_text, m, message));
+  const int step = std::stoi(m[1]);
+  REQUIRE(step >= 1);
+  REQUIRE(std::stod(m[2]) > 0);
+  REQUIRE_THAT(o.stderr_text, Contains("last good snapshot: "));
+  const auto run_json = read_json(out / "run.json");
+  REQUIRE(run_json["status"] == "blew up");
+  REQUIRE(run_json["steps"] == step);
+  const std::string last_good = run_json["last_good_snapshot"];
+  REQUIRE_THAT(o.stderr_text, Contains(last_good));
+  REQUIRE(fs::exists(last_good));
+  // The last snapshot listed in snapshots.npy is the one named, taken before the bad step, and it
+  // loads in numpy with finite values and densities inside the guard's bound.
+  REQUIRE(numpy_check(dir, "out = '" + out.string() + "'\n" + "last = '" + last_good + "'\n" + R"(
+run = json.load(open(out + '/run.json'))
+s = np.load(out + '/snapshots.npy')
+expect(len(s) >= 2, 'several snapshots before the blow-up')
+expect(last.endswith('particles_%06d.npy' % s['index'][-1]), 'the last listed snapshot is the one named')
+expect(s['step'][-1] < run['steps'], 'the last snapshot precedes the bad step')
+p = np.load(last)
+expect(len(p) == run['particles'], 'every particle in the snapshot')
+for name in ('x', 'y', 'vx', 'vy', 'rho', 'p'):
+    expect(np.all(np.isfinite(p[name])), name + ' finite')
+expect(np.all(np.abs(p['rho'] / 1000 - 1) <= 0.5), 'densities inside the bound')
+b = np.load(out + '/bodies.npy')
+expect(len(b) >= 1 and np.all(np.isfinite(b['vy'])), 'bodies.npy loads')
+)"));
+  std::printf("forced blow-up: exit 3 at step %d, last good snapshot %s (%.1f s)\n", step,
+              fs::path(last_good).filename().c_str(), seconds_since(t0));
+}
+
+TEST_CASE("reliability: falling_cylinder stopped by SIGINT or SIGTERM and resumed ends with the bytes of an "
+          "uninterrupted run",
+          "[reliability]") {
+  const auto t0 = std::chrono::steady_clock::now();
+  TempDir dir;
+  const fs::path whole = dir / "whole";
+  REQUIRE(run(falling_cylinder, falling_case + std::vector<std::string>{"--out", whole.string()}, dir).exit_code == 0);
+  const int steps = read_json(whole / "run.json")["steps"];
+  REQUIRE(steps > 10);
+  REQUIRE(!fs::exists(whole / "checkpoint.bin"));  // a completed run leaves no checkpoint
+
+  {  // SIGINT raised at a random step (the hidden --debug-stop-after-steps goes through the handler)
+    const int stop = random_between(1, steps - 1);
+    INFO("stopped after step " << stop << " of " << steps);
+    const fs::path out = dir / "sigint";
+    const std::vector<std::string> args = falling_case + std::vector<std::string>{"--out", out.string()};
+    const Outcome first = run(falling_cylinder, args + std::vector<std::string>{"--debug-stop-after-steps", std::to_string(stop)}, dir);
+    INFO("stderr: " << first.stderr_text);
+    REQUIRE(first.exit_code == 130);
+    REQUIRE_THAT(first.stderr_text, Contains("interrupted by SIGINT at step " + std::to_string(stop)));
+    REQUIRE_THAT(first.stderr_text, Contains("--resume " + out.string()));
+    REQUIRE(read_json(out / "run.json")["status"] == "interrupted");
+    REQUIRE(fs::exists(out / "checkpoint.bin"));
+    const Outcome second = run(falling_cylinder, falling_case + std::vector<std::string>{"--resume", out.string()}, dir);
+    INFO("resume stderr: " << second.stderr_text);
+    REQUIRE(second.exit_code == 0);
+    require_same_outputs(out, whole);
+    REQUIRE(read_json(out / "run.json")["status"] == "completed");
+    REQUIRE(!fs::exists(out / "checkpoint.bin"));
+    std::printf("falling_cylinder: SIGINT after step %d of %d, resumed: bodies.npy and snapshots byte-identical\n",
+                stop, steps);
+  }
+  {  // SIGTERM from outside at a random time, with periodic checkpoints, resumed on 2 threads
+    const fs::path out = dir / "sigterm";
+    const std::vector<std::string> args =
+        falling_case + std::vector<std::string>{"--out", out.string(), "--checkpoint-interval", "0.002"};
+    const fs::path err = dir / "sigterm_stderr.txt";
+    const pid_t child = spawn(falling_cylinder, args, err);
+    // Once the first periodic checkpoint exists the run is under way, with most of it still ahead.
+    const bool started = wait_for_file(out / "checkpoint.bin", child);
+    const int delay_ms = random_between(0, 300);
+    if (started) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+      kill(child, SIGTERM);
+    }
+    const Outcome first = wait_for(child, err);
+    INFO("signal sent " << delay_ms << " ms after the first checkpoint; stderr: " << first.stderr_text);
+    if (first.exit_code == 0) {
+      WARN("the run finished before the signal arrived; only the uninterrupted bytes are compared");
+    } else {
+      REQUIRE(first.exit_code == 143);
+      REQUIRE_THAT(first.stderr_text, Contains("interrupted by SIGTERM at step "));
+      // What the message says: the same command again, with --resume OUT (and here another thread count).
+      const Outcome resumed =
+          run(falling_cylinder, args + std::vector<std::string>{"--resume", out.string(), "--threads", "2"}, dir);
+      INFO("resume stderr: " << resumed.stderr_text);
+      REQUIRE(resumed.exit_code == 0);
+      std::printf("falling_cylinder: SIGTERM %d ms after the first checkpoint (%s), resumed on 2 threads\n", delay_ms,
+                  first.stderr_text.substr(0, first.stderr_text.find(':')).c_str());
+    }
+    require_same_outputs(out, whole);
+  }
+  std::printf("falling_cylinder interruption test: %.1f s\n", seconds_since(t0));
+}
+
+TEST_CASE("reliability: couette_migration stopped by SIGINT or killed by SIGKILL and resumed ends with the bytes "
+          "of an uninterrupted run",
+          "[reliability]") {
+  const auto t0 = std::chrono::steady_clock::now();
+  TempDir dir;
+  const fs::path whole = dir / "whole";
+  REQUIRE(run(couette_migration, couette_case + std::vector<std::string>{"--out", whole.string()}, dir).exit_code == 0);
+  const int steps = read_json(whole / "run.json")["steps"];
+  REQUIRE(steps > 10);
+
+  {  // SIGINT at a random step, then again at a later random step of the resumed run
+    const int stop = random_between(1, steps - 2), stop_again = random_between(stop + 1, steps - 1);
+    INFO("stopped after steps " << stop << " and " << stop_again << " of " << steps);
+    const fs::path out = dir / "sigint";
+    const std::vector<std::string> args = couette_case + std::vector<std::string>{"--out", out.string()};
+    const Outcome first =
+        run(couette_migration, args + std::vector<std::string>{"--debug-stop-after-steps", std::to_string(stop)}, dir);
+    INFO("stderr: " << first.stderr_text);
+    REQUIRE(first.exit_code == 130);
+    const Outcome second = run(
+        couette_migration,
+        args + std::vector<std::string>{"--resume", out.string(), "--debug-stop-after-steps", std::to_string(stop_again)},
+        dir);
+    INFO("second stderr: " << second.stderr_text);
+    REQUIRE(second.exit_code == 130);
+    REQUIRE_THAT(second.stderr_text, Contains("interrupted by SIGINT at step " + std::to_string(stop_again)));
+    const Outcome third = run(couette_migration, args + std::vector<std::string>{"--resume", out.string()}, dir);
+    INFO("third stderr: " << third.stderr_text);
+    REQUIRE(third.exit_code == 0);
+    require_same_outputs(out, whole);
+    const auto run_json = read_json(out / "run.json");
+    REQUIRE(run_json["resumes"] == 2);
+    REQUIRE(run_json["resumed_from"]["step"] == stop_again);
+    REQUIRE(run_json["steps"] == steps);
+    std::printf("couette_migration: SIGINT after steps %d and %d of %d, resumed twice: bodies.npy and snapshots "
+                "byte-identical\n",
+                stop, stop_again, steps);
+  }
+  {  // SIGKILL (no chance to write anything) after a periodic checkpoint
+    const fs::path out = dir / "sigkill";
+    const std::vector<std::string> extra{"--checkpoint-interval", "0.005"};
+    const fs::path err = dir / "sigkill_stderr.txt";
+    const pid_t child = spawn(couette_migration, couette_case + extra + std::vector<std::string>{"--out", out.string()}, err);
+    const bool started = wait_for_file(out / "checkpoint.bin", child);
+    const int delay_ms = random_between(0, 200);
+    if (started) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+      kill(child, SIGKILL);
+    }
+    const Outcome first = wait_for(child, err);
+    if (first.signal != SIGKILL) {
+      WARN("the run finished before SIGKILL arrived; only the uninterrupted bytes are compared");
+      REQUIRE(first.exit_code == 0);
+    } else {
+      const Outcome second =
+          run(couette_migration, couette_case + extra + std::vector<std::string>{"--resume", out.string()}, dir);
+      INFO("resume stderr: " << second.stderr_text);
+      REQUIRE(second.exit_code == 0);
+      std::printf("couette_migration: SIGKILL %d ms after the first periodic checkpoint, resumed\n", delay_ms);
+    }
+    require_same_outputs(out, whole);
+  }
+  std::printf("couette_migration interruption test: %.1f s\n", seconds_since(t0));
+}
+
+TEST_CASE("reliability: 1 and 2 threads give the same bytes", "[reliability]") {
+  const auto t0 = std::chrono::steady_clock::now();
+  TempDir dir;
+  for (const auto* binary : {&falling_cylinder, &couette_migration}) {
+    const auto& base = binary == &falling_cylinder ? falling_case : couette_case;
+    const std::string name = fs::path(*binary).filename().string();
+    const fs::path one = dir / (name + "_1"), two = dir / (name + "_2");
+    REQUIRE(run(*binary, base + std::vector<std::string>{"--out", one.string(), "--threads", "1"}, dir).exit_code == 0);
+    REQUIRE(run(*binary, base + std::vector<std::string>{"--out", two.string(), "--threads", "2"}, dir).exit_code == 0);
+    REQUIRE(read_json(one / "run.json")["threads"] == 1);
+    REQUIRE(read_json(two / "run.json")["threads"] == 2);
+    require_same_outputs(two, one);
+    std::printf("%s: 1 and 2 threads, bodies.npy (%zu bytes) and snapshots byte-identical\n", name.c_str(),
+                read_bytes(one / "bodies.npy").size());
+  }
+  std::printf("thread-count test: %.1f s\n", seconds_since(t0));
+}
+
+namespace {
+
+// A small closed box with a heavy body falling under gravity: walls, body particles, bodies and
+// fluid all move, in about 1.6e3 particles.
+std::unique_ptr<FluidSimulation> small_case(double mu = 0.01) {
+  const double dx = 2.5e-4, side = 0.01;
+  FluidParameters p;
+  p.dx0 = dx;
+  p.mu = mu;
+  p.beta = 0.02;
+  p.gravity = {0, -9.81};
+  auto sim = std::make_unique<FluidSimulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
+  const int32_t wall = sim->add_wall({});
+  sim->add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
+  sim->add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
+  sim->add_wall_segment(wall, {0, dx}, {0, side - dx}, {1, 0});
+  sim->add_wall_segment(wall, {side, dx}, {side, side - dx}, {-1, 0});
+  sim->add_body(std::make_shared<Circle>(0.00125), 1500, BodyState{{0.45 * side, 0.6 * side}});
+  const auto n = std::lround(side / dx);
+  for (long a = 1; a < n; ++a)
+    for (long b = 1; b < n; ++b) {
+      const Vec2 q{double(a) * dx, double(b) * dx};
+      if (!sim->inside_any_body(q, 0.5 * dx)) sim->add_fluid_particle(q);
+    }
+  // A state field registered by someone else later: the checkpoint must carry it without being told.
+  const auto tag = sim->store().add_real("test_tag");
+  for (int32_t i = 0; i < sim->store().size(); ++i) sim->store()[tag][i] = 0.5 + i;
+  return sim;
+}
+
+// Every state field's bytes (padding included) and every body's state.
+std::string state_bytes(const FluidSimulation& sim) {
+  CheckpointWriter w;
+  sim.save_state(w);
+  return w.bytes();
+}
+
+}  // namespace
+
+TEST_CASE("checkpoint: save_state / load_state continue a simulation bit-exactly, fields added later included",
+          "[reliability]") {
+  auto a = small_case();
+  for (int k = 0; k < 15; ++k) a->step();
+  CheckpointWriter saved;
+  a->save_state(saved);
+
+  auto b = small_case();
+  CheckpointReader in(saved.bytes(), "in memory");
+  b->load_state(in);
+  REQUIRE(in.at_end());
+  REQUIRE(b->steps() == 15);
+  REQUIRE(b->time() == a->time());
+  REQUIRE(state_bytes(*b) == state_bytes(*a));
+  for (int k = 0; k < 15; ++k) {
+    a->step();
+    b->step();
+  }
+  REQUIRE(state_bytes(*b) == state_bytes(*a));  // includes test_tag, permuted by 30 sorts
+  const auto tag_a = a->store()[a->store().find_real("test_tag")];
+  const auto tag_b = b->store()[b->store().find_real("test_tag")];
+  REQUIRE(std::memcmp(tag_a.data(), tag_b.data(), tag_a.size_bytes()) == 0);
+  REQUIRE(a->bodies()[0].state.velocity.y < 0);  // the body did fall: the test exercises moving state
+
+  SECTION("a checkpoint of another case is refused and leaves the simulation unchanged") {
+    auto other = small_case(0.02);
+    const std::string before = state_bytes(*other);
+    CheckpointReader again(saved.bytes(), "in memory");
+    REQUIRE_THROWS_WITH(other->load_state(again), Contains("mu = 0.01; this case has 0.02"));
+    REQUIRE(state_bytes(*other) == before);
+  }
+  SECTION("a truncated payload is refused") {
+    auto c = small_case();
+    CheckpointReader cut(saved.bytes().substr(0, saved.bytes().size() / 2), "cut");
+    REQUIRE_THROWS_AS(c->load_state(cut), CheckpointError);
+  }
+}
