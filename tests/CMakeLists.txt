@@ -12,7 +12,7 @@ target_compile_definitions(ibsph_tests PRIVATE
   IBSPH_PYTHON="${IBSPH_PYTHON}"
   IBSPH_FALLING_CYLINDER="$<TARGET_FILE:falling_cylinder>"
   IBSPH_COUETTE_MIGRATION="$<TARGET_FILE:couette_migration>")
-# test_analysis runs the scenario binaries.
+# The analysis, regression and reliability tests drive the scenario binaries.
 add_dependencies(ibsph_tests falling_cylinder couette_migration)
 # ctest -j2 runs two test processes on the 2-core machines: one OpenMP thread each, passive
 # waiting, so that busy-waiting threads never fight over the cores (tests that compare thread
