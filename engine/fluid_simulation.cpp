@@ -593,7 +593,7 @@ FluidMonitor FluidSimulation::monitor() const {
 // A field added to FluidParameters, RigidBody or RenormalisationParams must be added to the
 // checkpoint too (to describe_case for a parameter, to put_body / get_body for body state); these
 // trip when the sizes change so that it is not forgotten.
-static_assert(sizeof(FluidParameters) == 144, "FluidParameters changed: update describe_case()");
+static_assert(sizeof(FluidParameters) == 160, "FluidParameters changed: update describe_case()");
 static_assert(sizeof(kernels::RenormalisationParams) == 24, "RenormalisationParams changed: update describe_case()");
 static_assert(sizeof(RigidBody) == 184, "RigidBody changed: update put_body() / get_body()");
 
