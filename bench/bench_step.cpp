@@ -68,7 +68,7 @@ void BM_pipeline_pass(benchmark::State& state) {
   state.SetItemsProcessed(int64_t(state.iterations()) * sim->search().pairs());  // pairs per second
 }
 BENCHMARK(BM_pipeline_pass)
-    ->ArgsProduct({benchmark::CreateDenseRange(0, 7, 1), {1, 2}})
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 8, 1), {1, 2}})
     ->ArgNames({"pass", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -41,6 +41,16 @@ const FluidParameters& validated(const FluidParameters& p) {
   if (!(p.beta >= 0) || !std::isfinite(p.beta)) {
     throw std::invalid_argument("shifting coefficient beta must be non-negative, got " + fmt(p.beta));
   }
+  if (p.ib_sweeps < 1) {
+    throw std::invalid_argument("IB forcing sweeps must be at least 1, got " + std::to_string(p.ib_sweeps));
+  }
+  if (!(p.ib_marker_spacing >= 0) || !std::isfinite(p.ib_marker_spacing)) {
+    throw std::invalid_argument("IB marker spacing must be non-negative (0 = dx0), got " + fmt(p.ib_marker_spacing) +
+                                " m");
+  }
+  if (!(p.ib_marker_retraction >= 0) || !std::isfinite(p.ib_marker_retraction)) {
+    throw std::invalid_argument("IB marker retraction must be non-negative, got " + fmt(p.ib_marker_retraction) + " m");
+  }
   return p;
 }
 
@@ -147,7 +157,8 @@ void FluidSimulation::add_wall_segment(int32_t wall, Vec2 a, Vec2 b, Vec2 normal
   }
 }
 
-int32_t FluidSimulation::add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial) {
+int32_t FluidSimulation::add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial,
+                                  bool fixed) {
   if (prepared_) throw std::logic_error("particles and bodies must be added before the first step");
   if (!shape) throw std::invalid_argument("add_body: no shape");
   require_positive(density, "body density", "kg/m^3");
@@ -156,9 +167,25 @@ int32_t FluidSimulation::add_body(std::shared_ptr<const BodyShape> shape, double
   body.density = density;
   body.state = initial;
   body.state_n = initial;
+  body.fixed = fixed;
   bodies_.push_back(body);
   const auto index = static_cast<int32_t>(bodies_.size()) - 1;
   const auto& b = bodies_.back();
+  if (params_.body_method == BodyMethod::immersed_boundary) {  // markers only; fluid fills the body
+    const double spacing = params_.ib_marker_spacing > 0 ? params_.ib_marker_spacing : params_.dx0;
+    SurfaceSamples markers = b.shape->surface(spacing);
+    if (params_.ib_marker_retraction > 0) {
+      if (params_.ib_marker_retraction >= 0.5 * b.shape->bounding_radius()) {
+        throw std::invalid_argument("IB marker retraction " + fmt(params_.ib_marker_retraction) +
+                                    " m is not small against the body (bounding radius " +
+                                    fmt(b.shape->bounding_radius()) + " m)");
+      }
+      for (std::size_t k = 0; k < markers.points.size(); ++k)
+        markers.points[k] = markers.points[k] - params_.ib_marker_retraction * markers.normals[k];
+    }
+    ib_.add_markers(index, markers);
+    return index;
+  }
   const SurfaceSamples surface = b.shape->surface(params_.dx0);
   for (std::size_t k = 0; k < surface.points.size(); ++k) {
     const Vec2 p = b.to_world(surface.points[k]);
@@ -196,7 +223,7 @@ int32_t FluidSimulation::fluid_count() const {
 std::vector<std::string_view> FluidSimulation::pipeline_passes() {
   return {"boundary_kinematics", "volumes",           "renormalised_velocity_derivatives",
           "boundary_pressure",   "pressure_gradient", "pressure_second_derivatives",
-          "rates",               "body_forces"};
+          "rates",               "immersed_boundary", "body_forces"};
 }
 
 void FluidSimulation::run_pass(std::string_view name) {
@@ -208,6 +235,7 @@ void FluidSimulation::run_pass(std::string_view name) {
   if (name == "pressure_gradient") return pass_pressure_gradient();
   if (name == "pressure_second_derivatives") return pass_pressure_second_derivatives();
   if (name == "rates") return pass_rates();
+  if (name == "immersed_boundary") return pass_immersed_boundary();
   if (name == "body_forces") return pass_body_forces();
   throw std::invalid_argument("run_pass: unknown pass '" + std::string(name) + "'");
 }
@@ -220,6 +248,9 @@ kernels::PairContext FluidSimulation::pair_context() const {
 void FluidSimulation::prepare_step() {
   search_.sort(store_, f_.x, f_.y);
   search_.build(store_, f_.x, f_.y);
+  if (!ib_.empty()) {  // marker-fluid pairs at r^n, held through both stages (DESIGN 3.9)
+    ib_.build(search_, store_[f_.x], store_[f_.y], store_[f_.kind], store_.size(), bodies_, kernel_);
+  }
   prepared_ = true;
   compute_time_step();
 }
@@ -235,6 +266,10 @@ void FluidSimulation::compute_time_step() {
   const int32_t n = store_.size();
 #pragma omp parallel for schedule(static) reduction(max : vmax2) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) vmax2 = std::max(vmax2, vx[i] * vx[i] + vy[i] * vy[i]);
+  for (const auto& b : bodies_) {  // bodies too (DESIGN 3.11): with the IB method they have no particles
+    const double v = norm(b.state.velocity) + std::abs(b.state.angular_velocity) * b.shape->bounding_radius();
+    vmax2 = std::max(vmax2, v * v);
+  }
   const double umax = params_.c + std::sqrt(vmax2);
   double dt = dmin / umax;  // eq. 29, acoustic limit
   if (params_.mu > 0) dt = std::min(dt, params_.rho0 * dmin * dmin / params_.mu);  // viscous limit
@@ -276,9 +311,27 @@ void FluidSimulation::pass_boundary_kinematics() {
 }
 
 void FluidSimulation::pass_body_forces() {
-  // Direct method, eqs. 16-17: f_b = sum_j (-P_j n_j + n_j . tau_j) dS_j, m_b = sum_j R_j x (...),
-  // tau = mu (grad V + grad V^T) at the body particle. Serial, in particle order (deterministic).
+  // Force and torque: direct method here (eqs. 16-17); with the immersed boundary they come from
+  // pass_immersed_boundary (eqs. 18-19). Then the body accelerations (eqs. 14-15).
   if (bodies_.empty()) return;
+  if (params_.body_method == BodyMethod::direct) direct_body_forces();
+  for (auto& b : bodies_) {
+    const double mass = b.mass();
+    b.contact_force = wall_contact_force(b, contact_planes_, params_.contact);
+    if (b.fixed) {  // prescribed motion
+      b.acceleration = {};
+      b.angular_acceleration = 0;
+      continue;
+    }
+    const Vec2 net_weight = (mass - params_.rho0 * b.shape->area()) * params_.gravity;  // DESIGN 3.5
+    b.acceleration = (1.0 / mass) * (b.force + net_weight + b.contact_force);  // eq. 14
+    b.angular_acceleration = b.torque / b.inertia();                            // eq. 15
+  }
+}
+
+void FluidSimulation::direct_body_forces() {
+  // Eqs. 16-17: f_b = sum_j (-P_j n_j + n_j . tau_j) dS_j, m_b = sum_j R_j x (...),
+  // tau = mu (grad V + grad V^T) at the body particle. Serial, in particle order (deterministic).
   for (auto& b : bodies_) {
     b.force = {};
     b.torque = 0;
@@ -301,13 +354,32 @@ void FluidSimulation::pass_body_forces() {
     b.force += ds[i] * traction;
     b.torque += ds[i] * cross({rx, ry}, traction);
   }
-  for (auto& b : bodies_) {
-    const double mass = b.mass();
-    b.contact_force = wall_contact_force(b, contact_planes_, params_.contact);
-    const Vec2 net_weight = (mass - params_.rho0 * b.shape->area()) * params_.gravity;  // DESIGN 3.5
-    b.acceleration = (1.0 / mass) * (b.force + net_weight + b.contact_force);  // eq. 14
-    b.angular_acceleration = b.torque / b.inertia();                            // eq. 15
+}
+
+void FluidSimulation::pass_immersed_boundary() {
+  // DESIGN 3.10 step 8. The stage starts from V^n: the current velocity in the predictor, the
+  // kept one in the corrector. [choice] The markers' target V^d is the body's predicted velocity
+  // for this stage, V_b^n + dt a_b with a_b its last computed acceleration (the prediction eq. 13
+  // uses), so that it is at the same time level as the fluid's stage velocity V*_j = V^n_j + dt a_j.
+  if (ib_.empty()) return;
+  const bool corrector = stage_ == 1;
+  ib_targets_.resize(bodies_.size());
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    const auto& b = bodies_[k];
+    const BodyState& base = corrector ? b.state_n : b.state;
+    if (b.fixed) {
+      ib_targets_[k] = {b.state.velocity, b.state.angular_velocity};
+    } else {
+      ib_targets_[k] = {base.velocity + dt_ * b.acceleration, base.angular_velocity + dt_ * b.angular_acceleration};
+    }
   }
+  const ImmersedBoundary::StageIn in{corrector ? store_[vx_n_] : store_[f_.vx],
+                                     corrector ? store_[vy_n_] : store_[f_.vy],
+                                     store_[volume_],
+                                     store_[f_.mass],
+                                     dt_,
+                                     params_.ib_sweeps};
+  ib_totals_[std::size_t(stage_)] = ib_.apply(in, store_[ax_], store_[ay_], ib_targets_, bodies_);
 }
 
 void FluidSimulation::pass_volumes() {
@@ -431,6 +503,10 @@ void FluidSimulation::stage_update(int which) {
   }
   // Bodies, the same predictor-corrector on velocities (DESIGN 3.9).
   for (auto& b : bodies_) {
+    if (b.fixed) {  // prescribed motion: velocities stay as given
+      b.state_n = b.state;
+      continue;
+    }
     if (which == 0) {
       b.state_n = b.state;
       b.state.velocity = b.state_n.velocity + dt * b.acceleration;
@@ -444,6 +520,7 @@ void FluidSimulation::stage_update(int which) {
 }
 
 void FluidSimulation::stage(int which) {
+  stage_ = which;
   pass_boundary_kinematics();
   pass_volumes();
   pass_renormalised_velocity_derivatives();
@@ -451,6 +528,7 @@ void FluidSimulation::stage(int which) {
   pass_pressure_gradient();
   pass_pressure_second_derivatives();
   pass_rates();
+  pass_immersed_boundary();
   pass_body_forces();
   stage_update(which);
 }

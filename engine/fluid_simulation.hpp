@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/immersed_boundary.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/rigid_body.hpp"
@@ -27,6 +28,13 @@
 #include "kernels/wendland.hpp"
 
 namespace ibsph {
+
+// The solid-boundary treatment of the bodies (DESIGN 1); channel walls are boundary particles
+// with eq. 13 in both.
+enum class BodyMethod : uint8_t {
+  direct,             // one layer of body particles, eq. 13, body force by eqs. 16-17
+  immersed_boundary,  // markers, fluid fills the body, forcing by eqs. 20-25, body force by eqs. 18-19
+};
 
 struct FluidParameters {
   double dx0 = 0;                  // initial particle spacing [m]
@@ -41,6 +49,13 @@ struct FluidParameters {
   Vec2 gravity{};                  // on bodies only, as net weight (M - rho0 A) g (DESIGN 3.5) [m/s^2]
   ContactModel contact{};          // body-wall repulsion (range 0 = off)
   kernels::RenormalisationParams renormalisation{};
+  BodyMethod body_method = BodyMethod::direct;
+  int ib_sweeps = 1;               // IB forcing sweeps per stage: 1 = the paper, more = multi-direct forcing
+  double ib_marker_spacing = 0;    // IB marker spacing on body surfaces [m] (0 = dx0)
+  // IB markers moved inward from the surface along its normal by this distance [m] (0 = on the
+  // surface, the paper). Beyond the paper: compensates the kernel-width thickening of the
+  // diffuse interface (Breugem 2012 retracts by about 0.3 grid spacings).
+  double ib_marker_retraction = 0;
 };
 
 struct WallMotion {
@@ -76,9 +91,13 @@ class FluidSimulation {
   // (pointing into the fluid).
   void add_wall_segment(int32_t wall, Vec2 a, Vec2 b, Vec2 outward_normal);
 
-  // A rigid body with the direct boundary treatment: one layer of body particles on its surface
-  // at spacing about dx0 (DESIGN 3.6, 3.11). Returns the body index.
-  int32_t add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial);
+  // A rigid body. Direct method: one layer of body particles on its surface at spacing about dx0
+  // (DESIGN 3.6, 3.11). Immersed boundary: markers at ib_marker_spacing (DESIGN 3.8); the caller
+  // fills the body with fluid. With `fixed` the body's motion is prescribed: it keeps the initial
+  // velocity and angular velocity (zero: held in place); its force and torque are still computed.
+  // Returns the body index.
+  int32_t add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial,
+                   bool fixed = false);
   // Planes the bodies are kept off by the contact force (the channel walls).
   void add_contact_plane(const ContactPlane& plane) { contact_planes_.push_back(plane); }
   // True if p lies inside a body or closer than `margin` to its surface (for laying out fluid).
@@ -107,6 +126,11 @@ class FluidSimulation {
   [[nodiscard]] int32_t fluid_count() const;
   [[nodiscard]] const std::vector<RigidBody>& bodies() const { return bodies_; }
   [[nodiscard]] double support_radius() const { return kernel_.h; }
+  // Immersed boundary: the markers and pair lists of the current step, and the forcing totals of
+  // the predictor (0) and corrector (1) stages of the last step.
+  [[nodiscard]] const ImmersedBoundary& immersed_boundary() const { return ib_; }
+  [[nodiscard]] ImmersedBoundary& immersed_boundary() { return ib_; }
+  [[nodiscard]] const std::array<IbStageTotals, 2>& ib_stage_totals() const { return ib_totals_; }
 
  private:
   // A new particle with mass rho0 dx0^2 and density from the EOS; returns its index.
@@ -119,7 +143,9 @@ class FluidSimulation {
   void pass_pressure_gradient();
   void pass_pressure_second_derivatives();
   void pass_rates();
+  void pass_immersed_boundary();
   void pass_body_forces();
+  void direct_body_forces();
   void stage_update(int which);
   void advect_and_shift();
   void compute_time_step();
@@ -148,6 +174,11 @@ class FluidSimulation {
   FieldId<double> vx_n_, vy_n_, rho_n_;                 // state n kept through the stages
   FieldId<double> bax_, bay_;                           // boundary particle acceleration
   FieldId<double> shift_x_, shift_y_;                   // eq. 30 displacement
+
+  ImmersedBoundary ib_;
+  std::array<IbStageTotals, 2> ib_totals_{};
+  std::vector<IbTarget> ib_targets_;
+  int stage_ = 0;  // the stage being run: 0 predictor, 1 corrector
 
   double time_ = 0;
   double dt_ = 0;

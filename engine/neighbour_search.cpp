@@ -230,6 +230,20 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
   min_pair_distance_ = std::sqrt(min_r2);
 }
 
+void NeighbourSearch::particles_near(double px, double py, std::span<const double> x, std::span<const double> y,
+                                     std::vector<int32_t>& out) const {
+  const double r2max = radius_ * radius_;
+  for (int32_t c : adjacent_[std::size_t(cell_of(px, py).first)]) {
+    if (c < 0) break;
+    for (int32_t slot = cell_begin_[std::size_t(c)]; slot < cell_begin_[std::size_t(c) + 1]; ++slot) {
+      const int32_t j = order_[std::size_t(slot)];
+      double dx = px - x[std::size_t(j)], dy = py - y[std::size_t(j)];
+      box_.minimum_image(dx, dy);
+      if (dx * dx + dy * dy < r2max) out.push_back(j);
+    }
+  }
+}
+
 kernels::NeighbourBlocksView NeighbourSearch::blocks() const {
   return kernels::NeighbourBlocksView{std::span<const int64_t>(block_begin_),
                                       std::span<const int32_t>(neighbour_.data(), neighbour_.size()), n_particles_};

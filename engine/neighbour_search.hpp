@@ -40,6 +40,11 @@ class NeighbourSearch {
   void build(const ParticleStore& store, FieldId<double> x, FieldId<double> y);
 
   [[nodiscard]] kernels::NeighbourBlocksView blocks() const;
+  // After build(): appends to `out` every particle j with |p - r_j| < radius() (minimum image),
+  // in a fixed order (adjacent cells by rank, then by slot), for points that are not particles
+  // (the immersed-boundary markers). x, y are the positions build() was given.
+  void particles_near(double px, double py, std::span<const double> x, std::span<const double> y,
+                      std::vector<int32_t>& out) const;
   [[nodiscard]] kernels::PeriodicBox periodic_box() const { return box_; }
   [[nodiscard]] double radius() const { return radius_; }
   [[nodiscard]] int32_t cells_x() const { return nx_; }

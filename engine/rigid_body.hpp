@@ -63,6 +63,7 @@ struct RigidBody {
   Vec2 force{};             // hydrodynamic force of the last stage, per unit depth [N/m]
   double torque = 0;        // hydrodynamic torque of the last stage, per unit depth [N]
   Vec2 contact_force{};     // body-wall contact force of the last stage [N/m]
+  bool fixed = false;       // prescribed motion: velocity and angular velocity stay at their initial values
 
   [[nodiscard]] double mass() const { return density * shape->area(); }                      // [kg/m]
   [[nodiscard]] double inertia() const { return density * shape->polar_moment_of_area(); }   // [kg m]

@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
     p.c = c;
     p.alpha = alpha;
     p.beta = beta;
+    scenario::apply_method(common, p);
     const auto nx = std::lround(length / dx), ny = std::lround(height / dx);
     const double lx = double(nx) * dx;  // the periodic length holds a whole number of spacings
     FluidSimulation sim(p, SearchDomain{0, lx, -dx, height + dx, true, false});
@@ -84,16 +85,22 @@ int main(int argc, char** argv) {
     // ---- the body, at rest -------------------------------------------------------------------
     sim.add_body(std::make_shared<Circle>(radius), rho_s, BodyState{{start_x, start_y}});
 
-    // ---- fluid in the steady linear Couette profile (DESIGN 3.11 [choice]) -------------------
+    // ---- fluid in the steady linear Couette profile (DESIGN 3.11 [choice]); with ib the lattice
+    // fills the body too and the fluid inside the body starts at the body's velocity (at rest) ----
     for (long a = 0; a < nx; ++a)
       for (long b = 1; b < ny; ++b) {
         const Vec2 q{(double(a) + 0.5) * dx, double(b) * dx};
-        if (sim.inside_any_body(q, 0.5 * dx)) continue;
+        if (!common.immersed_boundary()) {
+          if (sim.inside_any_body(q, 0.5 * dx)) continue;
+        } else if (sim.inside_any_body(q, 0.0)) {
+          sim.add_fluid_particle(q, {0, 0});
+          continue;
+        }
         sim.add_fluid_particle(q, {wall_speed * (2 * q.y / height - 1), 0});
       }
 
     // ---- the run ----------------------------------------------------------------------------
-    const nlohmann::json parameters{
+    nlohmann::json parameters{
         {"scenario", "couette_migration"}, {"method", common.method}, {"height_m", height},
         {"length_m", lx},                  {"radius_m", radius},      {"start_x_m", start_x},
         {"start_y_m", start_y},            {"wall_speed_m_s", wall_speed}, {"rho_f_kg_m3", rho_f},
@@ -102,6 +109,7 @@ int main(int argc, char** argv) {
         {"reynolds_particle", 2 * wall_speed * radius * radius / (nu * height)},
         {"t_end_s", common.run.t_end},     {"output_interval_s", common.run.output_interval},
         {"snapshot_interval_s", common.run.snapshot_interval}};
+    scenario::record_method(common, p, parameters);
     const int status = run_to_end(sim, common.run, parameters);
     if (status == 0 && !common.run.quiet) {
       std::fprintf(stderr, "wrote %s (bodies.npy, snapshots/, run.json)\n", common.run.out.c_str());

@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
     p.c = c;
     p.alpha = alpha;
     p.beta = beta;
+    scenario::apply_method(common, p);
     p.gravity = {0, -g};  // on the body only, as net weight (DESIGN 3.5)
     const double area = M_PI * radius * radius;
     const double net_weight = std::abs(rho_s - rho_f) * area * g;
@@ -87,16 +88,17 @@ int main(int argc, char** argv) {
     // ---- the body, at rest ---------------------------------------------------------------------
     sim.add_body(std::make_shared<Circle>(radius), rho_s, BodyState{{start_x, start_y}});
 
-    // ---- fluid at rest on the lattice, outside the body (DESIGN 3.11) ----------------------
+    // ---- fluid at rest on the lattice (DESIGN 3.11): outside the body (direct), or filling the
+    // box, body included (ib) ------------------------------------------------------------------
     const auto nx = std::lround(width / dx), ny = std::lround(height / dx);
     for (long a = 1; a < nx; ++a)
       for (long b = 1; b < ny; ++b) {
         const Vec2 q{double(a) * dx, double(b) * dx};
-        if (!sim.inside_any_body(q, 0.5 * dx)) sim.add_fluid_particle(q);
+        if (common.immersed_boundary() || !sim.inside_any_body(q, 0.5 * dx)) sim.add_fluid_particle(q);
       }
 
     // ---- the run ----------------------------------------------------------------------------
-    const nlohmann::json parameters{
+    nlohmann::json parameters{
         {"scenario", "falling_cylinder"}, {"method", common.method}, {"width_m", width},     {"height_m", height},
         {"radius_m", radius},             {"start_x_m", start_x},     {"start_y_m", start_y}, {"rho_f_kg_m3", rho_f},
         {"rho_s_kg_m3", rho_s},           {"mu_Pa_s", mu},            {"g_m_s2", g},          {"dx_m", dx},
@@ -104,6 +106,7 @@ int main(int argc, char** argv) {
         {"contact_range_m", p.contact.range}, {"contact_force_N_m", p.contact.force_scale},
         {"t_end_s", common.run.t_end},    {"output_interval_s", common.run.output_interval},
         {"snapshot_interval_s", common.run.snapshot_interval}};
+    scenario::record_method(common, p, parameters);
     const int status = run_to_end(sim, common.run, parameters);
     if (status == 0 && !common.run.quiet) {
       std::fprintf(stderr, "wrote %s (bodies.npy, snapshots/, run.json)\n", common.run.out.c_str());

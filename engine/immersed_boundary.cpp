@@ -1,0 +1,288 @@
+#include "engine/immersed_boundary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ibsph {
+
+namespace {
+
+// Arrays the block passes write are sized to whole blocks, and never empty (a pass may gather
+// index 0 of a padding lane).
+std::size_t padded(std::size_t n) {
+  const std::size_t lanes = kernels::block_lanes;
+  return std::max(lanes, (n + lanes - 1) / lanes * lanes);
+}
+
+template <class V>
+void resize_zero(V& v, std::size_t n) {
+  v.assign(n, 0.0);
+}
+
+}  // namespace
+
+// ---- IbBlockList ----------------------------------------------------------------------------
+
+void IbBlockList::assign(std::span<const int32_t> lane_begin, std::span<const int32_t> entries) {
+  constexpr int32_t lanes = kernels::block_lanes;
+  lanes_ = lane_begin.empty() ? 0 : static_cast<int32_t>(lane_begin.size()) - 1;
+  const int32_t n_blocks = (lanes_ + lanes - 1) / lanes;
+  block_begin_.assign(std::size_t(n_blocks) + 1, 0);
+  for (int32_t b = 0; b < n_blocks; ++b) {
+    int32_t rows = 0;
+    for (int32_t l = b * lanes; l < std::min(lanes_, (b + 1) * lanes); ++l)
+      rows = std::max(rows, lane_begin[std::size_t(l) + 1] - lane_begin[std::size_t(l)]);
+    block_begin_[std::size_t(b) + 1] = block_begin_[std::size_t(b)] + int64_t(rows) * lanes;
+  }
+  const auto total = std::size_t(block_begin_.back());
+  neighbour_.assign(total, 0);
+  weight_.assign(total, 0.0);
+  count_.assign(padded(std::size_t(n_blocks) * lanes), 0);
+  for (int32_t l = 0; l < lanes_; ++l) {
+    const int32_t first = lane_begin[std::size_t(l)];
+    const int32_t c = lane_begin[std::size_t(l) + 1] - first;
+    count_[std::size_t(l)] = c;
+    const int32_t pad = c > 0 ? entries[std::size_t(first)] : 0;
+    const int32_t b = l / lanes;
+    const int64_t rows = (block_begin_[std::size_t(b) + 1] - block_begin_[std::size_t(b)]) / lanes;
+    for (int64_t k = 0; k < rows; ++k) {
+      neighbour_[std::size_t(entry(l, int32_t(k)))] = k < c ? entries[std::size_t(first + k)] : pad;
+    }
+  }
+  pairs_ = lanes_ > 0 ? lane_begin[std::size_t(lanes_)] - lane_begin[0] : 0;
+}
+
+kernels::IbPairList IbBlockList::view() const {
+  return {kernels::NeighbourBlocksView{std::span<const int64_t>(block_begin_),
+                                       std::span<const int32_t>(neighbour_.data(), neighbour_.size()), lanes_},
+          std::span<const int32_t>(count_.data(), count_.size())};
+}
+
+// ---- ImmersedBoundary -----------------------------------------------------------------------
+
+void ImmersedBoundary::add_markers(int32_t body, const SurfaceSamples& surface) {
+  if (body < 0) throw std::invalid_argument("ImmersedBoundary::add_markers: negative body index");
+  for (std::size_t k = 0; k < surface.points.size(); ++k) {
+    body_.push_back(body);
+    local_x_.push_back(surface.points[k].x);
+    local_y_.push_back(surface.points[k].y);
+    ds_.push_back(surface.arc_lengths[k]);
+  }
+}
+
+void ImmersedBoundary::build(const NeighbourSearch& search, std::span<const double> x, std::span<const double> y,
+                             std::span<const uint8_t> kind, int32_t n, const std::vector<RigidBody>& bodies,
+                             const kernels::WendlandQuintic& kernel) {
+  const auto nm = std::size_t(marker_count());
+  const std::size_t pm = padded(nm);
+  for (auto* v : {&mx_, &my_, &rx_, &ry_, &dvx_, &dvy_, &vx_, &vy_, &inv_s_, &mu_, &gx_, &gy_, &fx_, &fy_, &fx_sum_,
+                  &fy_sum_})
+    resize_zero(*v, pm);
+  // Markers at r^n, rigidly with their body.
+  for (std::size_t k = 0; k < nm; ++k) {
+    const auto& b = bodies[std::size_t(body_[k])];
+    const Vec2 r = rotate({local_x_[k], local_y_[k]}, b.state.angle);
+    rx_[k] = r.x;
+    ry_[k] = r.y;
+    mx_[k] = b.state.position.x + r.x;
+    my_[k] = b.state.position.y + r.y;
+  }
+  // Each marker's fluid particles from the cell grid; the rows are their union, by index.
+  if (row_of_.size() != std::size_t(n)) row_of_.assign(std::size_t(n), -1);
+  lane_begin_.assign(1, 0);
+  entries_.clear();
+  row_fluid_.clear();
+  for (std::size_t k = 0; k < nm; ++k) {
+    candidates_.clear();
+    search.particles_near(mx_[k], my_[k], x, y, candidates_);
+    for (const int32_t j : candidates_) {
+      if (kind[std::size_t(j)] != static_cast<uint8_t>(ParticleKind::fluid)) continue;
+      entries_.push_back(j);
+      if (row_of_[std::size_t(j)] == -1) {
+        row_of_[std::size_t(j)] = -2;
+        row_fluid_.push_back(j);
+      }
+    }
+    lane_begin_.push_back(static_cast<int32_t>(entries_.size()));
+  }
+  std::sort(row_fluid_.begin(), row_fluid_.end());
+  const auto nr = row_fluid_.size();
+  for (std::size_t r = 0; r < nr; ++r) row_of_[std::size_t(row_fluid_[r])] = int32_t(r);
+  for (auto& e : entries_) e = row_of_[std::size_t(e)];
+  for (const int32_t j : row_fluid_) row_of_[std::size_t(j)] = -1;  // ready for the next build
+  const std::size_t pr = padded(nr);
+  for (auto* v : {&row_x_, &row_y_, &row_vx_, &row_vy_, &row_volume_, &row_mass_, &row_ax_, &row_ay_, &row_acc_x_,
+                  &row_acc_y_})
+    resize_zero(*v, pr);
+  for (std::size_t r = 0; r < nr; ++r) {
+    row_x_[r] = x[std::size_t(row_fluid_[r])];
+    row_y_[r] = y[std::size_t(row_fluid_[r])];
+  }
+  // The interpolation list and its weights W_kj (fixed through the step).
+  interp_.assign(lane_begin_, entries_);
+  const kernels::VectorIn markers{{mx_.data(), pm}, {my_.data(), pm}};
+  const kernels::VectorIn rows{{row_x_.data(), pr}, {row_y_.data(), pr}};
+  kernels::ib_pair_weights(interp_.view(), search.periodic_box(), kernel, markers, rows, interp_.weight(),
+                           {0, interp_.blocks()});
+  // The spreading list: the transpose (each row's markers in ascending order), weights copied.
+  fill_.assign(nr + 1, 0);
+  for (const int32_t r : entries_) ++fill_[std::size_t(r) + 1];
+  for (std::size_t r = 0; r < nr; ++r) fill_[r + 1] += fill_[r];
+  std::vector<int32_t>& t_begin = fill_;
+  std::vector<int32_t> pos(t_begin.begin(), t_begin.end() - 1);  // small: one entry per row
+  candidates_.assign(entries_.size(), 0);                          // transposed entries
+  source_entry_.assign(entries_.size(), 0);
+  for (std::size_t k = 0; k < nm; ++k) {
+    for (int32_t q = lane_begin_[k]; q < lane_begin_[k + 1]; ++q) {
+      const auto r = std::size_t(entries_[std::size_t(q)]);
+      const auto p = std::size_t(pos[r]++);
+      candidates_[p] = int32_t(k);
+      source_entry_[p] = int32_t(interp_.entry(int32_t(k), q - lane_begin_[k]));
+    }
+  }
+  spread_.assign(t_begin, candidates_);
+  const auto w_interp = interp_.weight();
+  auto w_spread = spread_.weight();
+  for (std::size_t r = 0; r < nr; ++r) {
+    for (int32_t q = t_begin[r]; q < t_begin[r + 1]; ++q) {
+      w_spread[std::size_t(spread_.entry(int32_t(r), q - t_begin[r]))] = w_interp[std::size_t(source_entry_[std::size_t(q)])];
+    }
+  }
+  // Inside fluid particles (centre strictly inside the shape), by index.
+  const auto box = search.periodic_box();
+  inside_begin_.assign(1, 0);
+  inside_.clear();
+  inside_rx_.clear();
+  inside_ry_.clear();
+  for (const auto& b : bodies) {
+    const double reach = b.shape->bounding_radius();
+    for (int32_t i = 0; i < n; ++i) {
+      if (kind[std::size_t(i)] != static_cast<uint8_t>(ParticleKind::fluid)) continue;
+      double dx = x[std::size_t(i)] - b.state.position.x, dy = y[std::size_t(i)] - b.state.position.y;
+      box.minimum_image(dx, dy);
+      if (std::abs(dx) > reach || std::abs(dy) > reach) continue;
+      if (b.shape->signed_distance(rotate({dx, dy}, -b.state.angle)) < 0) {
+        inside_.push_back(i);
+        inside_rx_.push_back(dx);
+        inside_ry_.push_back(dy);
+      }
+    }
+    inside_begin_.push_back(static_cast<int32_t>(inside_.size()));
+  }
+}
+
+void ImmersedBoundary::interpolate(kernels::LoopKind loop) {
+  const std::size_t pm = mx_.size(), pr = row_x_.size();
+  const kernels::IbInterpolateIn in{interp_.view(),
+                                    interp_.weight(),
+                                    {{row_vx_.data(), pr}, {row_vy_.data(), pr}},
+                                    {row_volume_.data(), pr},
+                                    {row_mass_.data(), pr}};
+  const kernels::IbInterpolateOut out{
+      {{vx_.data(), pm}, {vy_.data(), pm}}, {inv_s_.data(), pm}, {mu_.data(), pm}};
+  kernels::ib_interpolate(in, out, {0, interp_.blocks()}, loop);
+}
+
+void ImmersedBoundary::spread(kernels::LoopKind loop) {
+  const std::size_t pm = mx_.size(), pr = row_x_.size();
+  const kernels::IbSpreadIn in{spread_.view(), spread_.weight(), {row_volume_.data(), pr},
+                               {{gx_.data(), pm}, {gy_.data(), pm}}};
+  kernels::ib_spread(in, {{row_ax_.data(), pr}, {row_ay_.data(), pr}}, {0, spread_.blocks()}, loop);
+}
+
+void ImmersedBoundary::run_interpolation_pass(kernels::LoopKind loop) { interpolate(loop); }
+void ImmersedBoundary::run_spreading_pass(kernels::LoopKind loop) { spread(loop); }
+
+IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, std::span<double> ay,
+                                      std::span<const IbTarget> targets, std::vector<RigidBody>& bodies) {
+  IbStageTotals totals;
+  totals.sweeps = in.sweeps;
+  totals.pairs = interp_.pairs();
+  const auto nm = std::size_t(marker_count());
+  const std::size_t nr = row_fluid_.size(), pm = mx_.size();
+  // V*_j: the stage velocity without the body.
+  for (std::size_t r = 0; r < nr; ++r) {
+    const auto j = std::size_t(row_fluid_[r]);
+    row_vx_[r] = in.base_vx[j] + in.dt * ax[j];
+    row_vy_[r] = in.base_vy[j] + in.dt * ay[j];
+    row_volume_[r] = in.volume[j];
+    row_mass_[r] = in.mass[j];
+    row_acc_x_[r] = 0;
+    row_acc_y_[r] = 0;
+  }
+  // V^d_k = V_b + Omega_b x R_k.
+  for (std::size_t k = 0; k < nm; ++k) {
+    const IbTarget& t = targets[std::size_t(body_[k])];
+    dvx_[k] = t.velocity.x - t.angular_velocity * ry_[k];
+    dvy_[k] = t.velocity.y + t.angular_velocity * rx_[k];
+    fx_sum_[k] = 0;
+    fy_sum_[k] = 0;
+  }
+  const kernels::IbMarkerForcesIn forces_in{{{dvx_.data(), pm}, {dvy_.data(), pm}},
+                                            {{vx_.data(), pm}, {vy_.data(), pm}},
+                                            {inv_s_.data(), pm},
+                                            {mu_.data(), pm},
+                                            in.dt};
+  const kernels::IbMarkerForcesOut forces_out{{{gx_.data(), pm}, {gy_.data(), pm}}, {{fx_.data(), pm}, {fy_.data(), pm}}};
+  for (int sweep = 0; sweep < in.sweeps; ++sweep) {
+    interpolate();                                                      // eq. 20
+    kernels::ib_marker_forces(forces_in, forces_out, 0, int32_t(nm));  // eqs. 21, 25
+    for (std::size_t k = 0; k < nm; ++k) {
+      fx_sum_[k] += fx_[k];
+      fy_sum_[k] += fy_[k];
+      totals.magnitude += std::hypot(fx_[k], fy_[k]);
+    }
+    spread();  // eqs. 22-23
+    for (std::size_t r = 0; r < nr; ++r) {  // eq. 24 on the stage velocity, for the next sweep
+      row_acc_x_[r] += row_ax_[r];
+      row_acc_y_[r] += row_ay_[r];
+      row_vx_[r] += in.dt * row_ax_[r];
+      row_vy_[r] += in.dt * row_ay_[r];
+    }
+  }
+  // The no-slip error left on the forced stage velocity.
+  interpolate();
+  double slip2 = 0;
+  for (std::size_t k = 0; k < nm; ++k) {
+    const double s2 = (vx_[k] - dvx_[k]) * (vx_[k] - dvx_[k]) + (vy_[k] - dvy_[k]) * (vy_[k] - dvy_[k]);
+    slip2 += s2;
+    totals.max_slip = std::max(totals.max_slip, std::sqrt(s2));
+  }
+  totals.rms_slip = nm > 0 ? std::sqrt(slip2 / double(nm)) : 0.0;
+  // The forcing joins the fluid acceleration (the stage update then gives eq. 24).
+  for (std::size_t r = 0; r < nr; ++r) {
+    const auto j = std::size_t(row_fluid_[r]);
+    ax[j] += row_acc_x_[r];
+    ay[j] += row_acc_y_[r];
+    totals.on_fluid += row_mass_[r] * Vec2{row_acc_x_[r], row_acc_y_[r]};
+  }
+  // Bodies, eqs. 18-19: markers, then the confined fluid with its total acceleration.
+  std::vector<bool> has_markers(bodies.size(), false);
+  for (std::size_t k = 0; k < nm; ++k) has_markers[std::size_t(body_[k])] = true;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (!has_markers[b]) continue;
+    bodies[b].force = {};
+    bodies[b].torque = 0;
+  }
+  for (std::size_t k = 0; k < nm; ++k) {
+    auto& b = bodies[std::size_t(body_[k])];
+    const Vec2 f{fx_sum_[k], fy_sum_[k]};
+    totals.on_bodies += f;
+    b.force += f;
+    b.torque += cross({rx_[k], ry_[k]}, f);
+  }
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (!has_markers[b]) continue;
+    auto& body = bodies[b];
+    for (int32_t q = inside_begin_[b]; q < inside_begin_[b + 1]; ++q) {
+      const auto i = std::size_t(inside_[std::size_t(q)]);
+      const Vec2 f = in.mass[i] * Vec2{ax[i], ay[i]};
+      body.force += f;
+      body.torque += cross({inside_rx_[std::size_t(q)], inside_ry_[std::size_t(q)]}, f);
+    }
+  }
+  return totals;
+}
+
+}  // namespace ibsph
