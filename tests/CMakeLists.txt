@@ -6,6 +6,8 @@ include(Catch)
 file(GLOB IBSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(ibsph_tests main.cpp ${IBSPH_TEST_SOURCES})
 target_link_libraries(ibsph_tests PRIVATE ibsph_engine Catch2::Catch2)
+# Regression tests run the scenario binaries (test_immersed_boundary.cpp).
+add_dependencies(ibsph_tests falling_cylinder couette_migration)
 target_compile_definitions(ibsph_tests PRIVATE
   IBSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IBSPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
