@@ -1,0 +1,119 @@
+// Immersed-boundary benchmarks at the falling-cylinder size (the paper's section 6.2 at
+// dx0 = 1e-4 m: a 200 x 600 fluid lattice filling a closed 2 x 6 cm box with one wall layer, one
+// cylinder of radius 1.25 mm as an immersed boundary): the IB kernel passes alone (marker-fluid
+// pairs per second, SIMD and scalar), the whole IB stage pass (1 and 3 sweeps), and one whole
+// predictor-corrector step with the IB method (1 and 2 threads).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+
+#include "engine/fluid_simulation.hpp"
+#include "engine/parallel.hpp"
+
+namespace {
+
+using namespace ibsph;
+
+// method: the IB method (the lattice fills the body) or, for comparison, the direct method (body
+// particles, the lattice cut out).
+std::unique_ptr<FluidSimulation> make_falling_cylinder(int sweeps, BodyMethod method = BodyMethod::immersed_boundary) {
+  const double dx = 1e-4, width = 0.02, height = 0.06, radius = 0.00125;
+  FluidParameters p;
+  p.dx0 = dx;
+  p.rho0 = 1000;
+  p.mu = 0.01;
+  p.c = 1.0;
+  p.beta = 0.02;
+  p.gravity = {0, -9.81};
+  p.body_method = method;
+  p.ib_sweeps = sweeps;
+  auto sim = std::make_unique<FluidSimulation>(p, SearchDomain{-dx, width + dx, -dx, height + dx, false, false});
+  const int32_t wall = sim->add_wall({});
+  sim->add_wall_segment(wall, {0, 0}, {width, 0}, {0, 1});
+  sim->add_wall_segment(wall, {0, height}, {width, height}, {0, -1});
+  sim->add_wall_segment(wall, {0, dx}, {0, height - dx}, {1, 0});
+  sim->add_wall_segment(wall, {width, dx}, {width, height - dx}, {-1, 0});
+  sim->add_body(std::make_shared<Circle>(radius), 1250, BodyState{{0.01, 0.04}});
+  const auto nx = std::lround(width / dx), ny = std::lround(height / dx);
+  for (long a = 1; a < nx; ++a)
+    for (long b = 1; b < ny; ++b) {
+      const Vec2 q{double(a) * dx, double(b) * dx};
+      if (method == BodyMethod::immersed_boundary || !sim->inside_any_body(q, 0.5 * dx)) sim->add_fluid_particle(q);
+    }
+  // A few steps so the body moves and the forcing is non-trivial; then the pipeline once, so every
+  // input of the IB pass is computed.
+  for (int s = 0; s < 3; ++s) sim->step();
+  sim->prepare_step();
+  for (const auto pass : FluidSimulation::pipeline_passes()) sim->run_pass(pass);
+  return sim;
+}
+
+void BM_ib_interpolate(benchmark::State& state) {
+  auto sim = make_falling_cylinder(1);
+  const auto loop = state.range(0) ? kernels::LoopKind::simd : kernels::LoopKind::scalar;
+  auto& ib = sim->immersed_boundary();
+  for (auto _ : state) ib.run_interpolation_pass(loop);
+  state.SetLabel(state.range(0) ? "simd" : "scalar");
+  state.SetItemsProcessed(int64_t(state.iterations()) * ib.interpolation_list().pairs());  // pairs per second
+  state.counters["markers"] = ib.marker_count();
+  state.counters["pairs"] = double(ib.interpolation_list().pairs());
+}
+BENCHMARK(BM_ib_interpolate)->Arg(1)->Arg(0)->ArgName("simd")->Unit(benchmark::kMicrosecond);
+
+void BM_ib_spread(benchmark::State& state) {
+  auto sim = make_falling_cylinder(1);
+  const auto loop = state.range(0) ? kernels::LoopKind::simd : kernels::LoopKind::scalar;
+  auto& ib = sim->immersed_boundary();
+  for (auto _ : state) ib.run_spreading_pass(loop);
+  state.SetLabel(state.range(0) ? "simd" : "scalar");
+  state.SetItemsProcessed(int64_t(state.iterations()) * ib.spreading_list().pairs());
+  state.counters["forced_fluid"] = ib.forced_count();
+}
+BENCHMARK(BM_ib_spread)->Arg(1)->Arg(0)->ArgName("simd")->Unit(benchmark::kMicrosecond);
+
+// The engine's IB pass of one stage: gather, `sweeps` x (interpolate, marker forces, spread),
+// the slip interpolation, scatter into the rates, body force with the confined fluid. Items:
+// pairs visited (sweeps interpolations + sweeps spreadings + 1 interpolation).
+void BM_ib_stage_pass(benchmark::State& state) {
+  const int sweeps = int(state.range(0));
+  auto sim = make_falling_cylinder(sweeps);
+  for (auto _ : state) sim->run_pass("immersed_boundary");
+  const int64_t pairs = sim->immersed_boundary().interpolation_list().pairs();
+  state.SetItemsProcessed(int64_t(state.iterations()) * pairs * (2 * sweeps + 1));
+}
+BENCHMARK(BM_ib_stage_pass)->Arg(1)->Arg(3)->ArgName("sweeps")->Unit(benchmark::kMicrosecond);
+
+// The per-step IB build alone: markers, marker-fluid lists from the cell grid, weights, the
+// transposed list, inside particles (the Morton sort and neighbour search are not included).
+void BM_ib_build(benchmark::State& state) {
+  auto sim = make_falling_cylinder(1);
+  const auto& st = sim->store();
+  const auto& f = sim->fields();
+  const kernels::WendlandQuintic kernel(sim->support_radius());
+  auto& ib = sim->immersed_boundary();
+  for (auto _ : state) ib.build(sim->search(), st[f.x], st[f.y], st[f.kind], st.size(), sim->bodies(), kernel);
+  state.SetItemsProcessed(int64_t(state.iterations()) * ib.interpolation_list().pairs());
+}
+BENCHMARK(BM_ib_build)->Unit(benchmark::kMicrosecond);
+
+// One whole step (sort, search, IB build, two stages, shifting); method 1 = ib, 0 = direct.
+void BM_ib_whole_step(benchmark::State& state) {
+  set_threads(int(state.range(0)));
+  auto sim = make_falling_cylinder(int(state.range(1)),
+                                   state.range(2) ? BodyMethod::immersed_boundary : BodyMethod::direct);
+  for (auto _ : state) sim->step();
+  const double n = sim->store().size();
+  state.SetItemsProcessed(int64_t(state.iterations() * n));  // particle-steps per second
+  state.counters["particles"] = n;
+}
+BENCHMARK(BM_ib_whole_step)
+    ->ArgsProduct({{1, 2}, {1}, {1, 0}})
+    ->Args({1, 3, 1})
+    ->ArgNames({"threads", "sweeps", "ib"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
