@@ -15,4 +15,10 @@ target_compile_definitions(ibsph_tests PRIVATE
 # ctest -j2 runs two test processes on the 2-core machines: one OpenMP thread each, passive
 # waiting, so that busy-waiting threads never fight over the cores (tests that compare thread
 # counts set them explicitly).
-catch_discover_tests(ibsph_tests PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# The sanitizer build looks for memory errors and undefined behaviour: it leaves out the long
+# physics runs tagged [long] (a minute of CPU in Release, about an hour under the sanitizers).
+set(IBSPH_TEST_SPEC "")
+if(IBSPH_SANITIZE)
+  set(IBSPH_TEST_SPEC TEST_SPEC "~[long]")
+endif()
+catch_discover_tests(ibsph_tests ${IBSPH_TEST_SPEC} PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

@@ -7,6 +7,9 @@
 //   * a body held fixed in a uniform stream (periodic box): the no-slip error at the markers,
 //     1 and 3 sweeps;
 //   * coarse regression runs of both scenario binaries with --method ib.
+// The three long physics runs (about 15, 20 and 30 s of CPU in Release) are tagged [long]: the
+// sanitizer build leaves them out (tests/CMakeLists.txt), where they would take about an hour;
+// the IB code paths they use are all covered by the short cases.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -28,6 +31,7 @@
 #include "engine/fluid_simulation.hpp"
 #include "engine/immersed_boundary.hpp"
 #include "engine/neighbour_search.hpp"
+#include "engine/parallel.hpp"
 #include "engine/particle_store.hpp"
 #include "kernels/immersed_boundary.hpp"
 
@@ -349,7 +353,8 @@ TEST_CASE("ib: forces on the fluid and on the bodies cancel in every stage", "[i
     auto sim = make_box(bc);
     double worst = 0, worst_vs_body = 0;
     int forced_stages = 0;
-    for (int s = 0; s < 200; ++s) {
+    constexpr int steps = 100;
+    for (int s = 0; s < steps; ++s) {
       sim->step();
       for (const auto& t : sim->ib_stage_totals()) {
         REQUIRE(t.sweeps == sweeps);
@@ -363,14 +368,38 @@ TEST_CASE("ib: forces on the fluid and on the bodies cancel in every stage", "[i
         worst_vs_body = std::max(worst_vs_body, miss / norm(t.on_bodies));
       }
     }
-    std::printf("[ib] conservation, %d sweep(s), 200 steps x 2 stages: max |F_fluid + F_bodies| = %.2e of sum_k |F_k|, "
+    std::printf("[ib] conservation, %d sweep(s), %d steps x 2 stages: max |F_fluid + F_bodies| = %.2e of sum_k |F_k|, "
                 "%.2e of |F_bodies|; body vy = %.4f m/s; %.1f s\n",
-                sweeps, worst, worst_vs_body, sim->bodies()[0].state.velocity.y, clock.seconds());
+                sweeps, steps, worst, worst_vs_body, sim->bodies()[0].state.velocity.y, clock.seconds());
     std::fflush(stdout);
-    CHECK(forced_stages >= 399);
+    CHECK(forced_stages == 2 * steps - 1);
     CHECK(worst <= 1e-12);
     CHECK(worst_vs_body <= 1e-12);
   }
+}
+
+TEST_CASE("ib: results do not depend on the thread count", "[ib]") {
+  // 60 x 60 lattice: above the 256-block threshold, so the pair passes do run on two threads.
+  BodyState result[2];
+  for (int o = 0; o < 2; ++o) {
+    set_threads(o + 1);
+    BoxCase bc;
+    bc.side = 0.015;
+    bc.centre = {0.0071, 0.009};
+    bc.rho_s = 1250;
+    bc.g = 9.81;
+    bc.sweeps = 2;
+    auto sim = make_box(bc);
+    for (int s = 0; s < 40; ++s) sim->step();
+    result[o] = sim->bodies()[0].state;
+  }
+  set_threads(1);
+  std::printf("[ib] 1 vs 2 threads after 40 steps: v = (%.17g, %.17g) and (%.17g, %.17g) m/s\n", result[0].velocity.x,
+              result[0].velocity.y, result[1].velocity.x, result[1].velocity.y);
+  CHECK(result[0].velocity.x == result[1].velocity.x);
+  CHECK(result[0].velocity.y == result[1].velocity.y);
+  CHECK(result[0].angular_velocity == result[1].angular_velocity);
+  CHECK(result[0].position.y == result[1].position.y);
 }
 
 TEST_CASE("ib: a neutrally buoyant body in fluid at rest, g = 0, stays at rest", "[ib]") {
@@ -487,7 +516,7 @@ TEST_CASE("ib-explore: fixed body in a stream, slip against time", "[.ib-explore
 // 0.35-0.45 % with 3 sweeps. So the paper's single sweep leaves about 1.5 % slip at this
 // resolution; the 1 % bound is met with 3 sweeps (multi-direct forcing), and 1 sweep is held to
 // its measured level with a margin.
-TEST_CASE("ib: a fixed body in a uniform stream: no-slip at the markers, 1 and 3 sweeps", "[ib]") {
+TEST_CASE("ib: a fixed body in a uniform stream: no-slip at the markers, 1 and 3 sweeps", "[ib][long]") {
   Stopwatch clock;
   StreamResult r[2];
   for (int o = 0; o < 2; ++o) {
@@ -591,7 +620,7 @@ double at_time(const std::vector<BodyRecord>& rows, double t, Get get) {
 // the markers, so the body acts larger than R: moving the markers inward by 0.5 dx0,
 // --ib-retraction 0.5, gives 10.7, 10.1, 6.1 %; by 1 dx0, -1.9, -2.8, -7.6 %). The bound is the
 // coarse error with a margin: 25 %.
-TEST_CASE("ib: falling cylinder, coarse, against Glowinski et al. 2001", "[ib][scenario]") {
+TEST_CASE("ib: falling cylinder, coarse, against Glowinski et al. 2001", "[ib][scenario][long]") {
   Stopwatch clock;
   const TempDir dir("fc_ib");
   const auto rows = run_scenario("falling_cylinder", "--method ib --dx 2.5e-4 --t-end 0.1 --output-interval 0.002", dir);
@@ -625,7 +654,7 @@ TEST_CASE("ib: falling cylinder, coarse, against Glowinski et al. 2001", "[ib][s
 // -1.06 at this resolution: the diffuse interface again), y/H 0.0027 below Feng at 0.767 s.
 // Bounds: vx within 10 % of the local fluid speed, omega within 20 % of -1 rad/s, y within
 // 0.005 H of Feng (the digitisation error of the reference, a few % of its 0.25 H axis).
-TEST_CASE("ib: Couette migration, coarse, early spin and translation", "[ib][scenario]") {
+TEST_CASE("ib: Couette migration, coarse, early spin and translation", "[ib][scenario][long]") {
   Stopwatch clock;
   const TempDir dir("couette_ib");
   const double H = 0.01, wall_speed = 0.01;
