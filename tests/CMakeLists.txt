@@ -6,6 +6,8 @@ include(Catch)
 file(GLOB IBSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(ibsph_tests main.cpp ${IBSPH_TEST_SOURCES})
 target_link_libraries(ibsph_tests PRIVATE ibsph_engine Catch2::Catch2)
+# Regression tests run the scenario binaries (test_immersed_boundary.cpp).
+add_dependencies(ibsph_tests falling_cylinder couette_migration)
 target_compile_definitions(ibsph_tests PRIVATE
   IBSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IBSPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
@@ -17,4 +19,10 @@ add_dependencies(ibsph_tests falling_cylinder couette_migration)
 # ctest -j2 runs two test processes on the 2-core machines: one OpenMP thread each, passive
 # waiting, so that busy-waiting threads never fight over the cores (tests that compare thread
 # counts set them explicitly).
-catch_discover_tests(ibsph_tests PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# The sanitizer build looks for memory errors and undefined behaviour: it leaves out the long
+# physics runs tagged [long] (a minute of CPU in Release, about an hour under the sanitizers).
+set(IBSPH_TEST_SPEC "")
+if(IBSPH_SANITIZE)
+  set(IBSPH_TEST_SPEC TEST_SPEC "~[long]")
+endif()
+catch_discover_tests(ibsph_tests ${IBSPH_TEST_SPEC} PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/fluid_simulation.hpp"
 #include "engine/parallel.hpp"
 #include "engine/run_driver.hpp"
 
@@ -30,6 +31,11 @@ struct CommonOptions {
   std::string method = "direct";  // solid-boundary treatment of the bodies
   std::string resume;             // --resume DIR: continue the run in DIR
   double debug_dt_factor = 1;     // debug: multiplies the eq. 29 time step
+  int ib_sweeps = 1;                 // --method ib: forcing sweeps per stage (1 = the paper)
+  double ib_marker_spacing = 1.0;    // --method ib: marker spacing [dx0]
+  double ib_marker_retraction = 0.0; // --method ib: markers moved inward by this [dx0] (0 = the paper)
+
+  [[nodiscard]] bool immersed_boundary() const { return method == "ib"; }
 };
 
 inline void add_common_options(CLI::App& app, CommonOptions& o, double t_end, double output_interval,
@@ -58,6 +64,14 @@ inline void add_common_options(CLI::App& app, CommonOptions& o, double t_end, do
   app.add_flag("--vtk", o.run.vtk,
                "also write the snapshots for ParaView: OUT/vtk/particles_NNNNNN.vtp, bodies_NNNNNN.vtp, "
                "particles.pvd, bodies.pvd");
+  app.add_option("--ib-sweeps", o.ib_sweeps,
+                 "--method ib: forcing sweeps per stage (1 = the paper; more = multi-direct forcing)")
+      ->capture_default_str();
+  app.add_option("--ib-marker-spacing", o.ib_marker_spacing, "--method ib: marker spacing on the body surface [dx0]")
+      ->capture_default_str();
+  app.add_option("--ib-retraction", o.ib_marker_retraction,
+                 "--method ib: markers moved inward from the surface by this [dx0] (0 = on the surface, the paper)")
+      ->capture_default_str();
   app.add_flag("--quiet", o.run.quiet, "no progress line on stderr");
   app.add_option("--debug-dt-factor", o.debug_dt_factor,
                  "debug: multiply the eq. 29 time step by this factor (> 1 makes the run unstable)")
@@ -124,11 +138,10 @@ inline void apply_shifting_options(const ShiftingOptions& o, FluidParameters& p)
 // Checks shared by every scenario; resolves --resume DIR into the run settings (the output folder
 // becomes DIR; --out, if given, must name the same folder).
 inline void validate_common(const CLI::App& app, CommonOptions& o) {
-  if (o.method == "ib") {
-    throw std::invalid_argument(
-        "--method ib: the immersed-boundary method is not implemented yet in this version; use --method direct");
-  }
-  if (o.method != "direct") throw std::invalid_argument("--method " + o.method + ": unknown method (direct or ib)");
+  if (o.method != "direct" && o.method != "ib") throw std::invalid_argument("--method " + o.method + ": unknown method (direct or ib)");
+  if (o.ib_sweeps < 1) refuse("--ib-sweeps", o.ib_sweeps, "must be >= 1");
+  require_positive("--ib-marker-spacing", o.ib_marker_spacing);
+  require_non_negative("--ib-retraction", o.ib_marker_retraction);
   require_positive("--t-end", o.run.t_end);
   require_non_negative("--output-interval", o.run.output_interval);
   require_non_negative("--snapshot-interval", o.run.snapshot_interval);
@@ -145,6 +158,24 @@ inline void validate_common(const CLI::App& app, CommonOptions& o) {
     }
     o.run.out = o.resume;
     o.run.resume = true;
+  }
+}
+
+// The method switch into the solver's parameters (dx0 already set).
+inline void apply_method(const CommonOptions& o, FluidParameters& p) {
+  p.body_method = o.immersed_boundary() ? BodyMethod::immersed_boundary : BodyMethod::direct;
+  p.ib_sweeps = o.ib_sweeps;
+  p.ib_marker_spacing = o.ib_marker_spacing * p.dx0;
+  p.ib_marker_retraction = o.ib_marker_retraction * p.dx0;
+}
+
+// The method's entries of run.json's parameters.
+inline void record_method(const CommonOptions& o, const FluidParameters& p, nlohmann::json& parameters) {
+  parameters["method"] = o.method;
+  if (o.immersed_boundary()) {
+    parameters["ib_sweeps"] = p.ib_sweeps;
+    parameters["ib_marker_spacing_m"] = p.ib_marker_spacing;
+    parameters["ib_marker_retraction_m"] = p.ib_marker_retraction;
   }
 }
 

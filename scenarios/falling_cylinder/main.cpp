@@ -75,11 +75,12 @@ int main(int argc, char** argv) {
     p.alpha = alpha;
     scenario::apply_shifting_options(shifting, p);
     p.dt_factor = common.debug_dt_factor;
+    scenario::apply_method(common, p);
     p.gravity = {0, -g};  // on the body only, as net weight (DESIGN 3.5)
     const double area = M_PI * radius * radius;
     const double net_weight = std::abs(rho_s - rho_f) * area * g;
     p.contact = {contact_range_dx * dx, contact_weights * net_weight};
-    const nlohmann::json parameters{
+    nlohmann::json parameters{
         {"scenario", "falling_cylinder"}, {"method", common.method}, {"width_m", width},     {"height_m", height},
         {"radius_m", radius},             {"start_x_m", start_x},     {"start_y_m", start_y}, {"rho_f_kg_m3", rho_f},
         {"rho_s_kg_m3", rho_s},           {"mu_Pa_s", mu},            {"g_m_s2", g},          {"dx_m", dx},
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
         {"contact_range_m", p.contact.range}, {"contact_force_N_m", p.contact.force_scale},
         {"t_end_s", common.run.t_end},    {"output_interval_s", common.run.output_interval},
         {"snapshot_interval_s", common.run.snapshot_interval}, {"debug_dt_factor", common.debug_dt_factor}};
+    scenario::record_method(common, p, parameters);
     prepare_output_folder(common.run, parameters);
     set_threads(common.threads);
     FluidSimulation sim(p, SearchDomain{-dx, width + dx, -dx, height + dx, false, false});
@@ -105,12 +107,13 @@ int main(int argc, char** argv) {
     // ---- the body, at rest ---------------------------------------------------------------------
     sim.add_body(std::make_shared<Circle>(radius), rho_s, BodyState{{start_x, start_y}});
 
-    // ---- fluid at rest on the lattice, outside the body (DESIGN 3.11) ----------------------
+    // ---- fluid at rest on the lattice (DESIGN 3.11): outside the body (direct), or filling the
+    // box, body included (ib) ------------------------------------------------------------------
     const auto nx = std::lround(width / dx), ny = std::lround(height / dx);
     for (long a = 1; a < nx; ++a)
       for (long b = 1; b < ny; ++b) {
         const Vec2 q{double(a) * dx, double(b) * dx};
-        if (!sim.inside_any_body(q, 0.5 * dx)) sim.add_fluid_particle(q);
+        if (common.immersed_boundary() || !sim.inside_any_body(q, 0.5 * dx)) sim.add_fluid_particle(q);
       }
 
     // ---- the run ----------------------------------------------------------------------------
