@@ -459,6 +459,34 @@ TEST_CASE("reliability: couette_migration stopped by SIGINT or killed by SIGKILL
   std::printf("couette_migration interruption test: %.1f s\n", seconds_since(t0));
 }
 
+TEST_CASE("reliability: both scenarios with --method ib stopped by SIGINT and resumed end with the bytes of an "
+          "uninterrupted run, on 1 or 2 threads",
+          "[reliability][ib]") {
+  TempDir dir;
+  for (const auto& [binary, base] : {std::pair{falling_cylinder, falling_case}, std::pair{couette_migration, couette_case}}) {
+    const auto ib_case = base + std::vector<std::string>{"--method", "ib"};
+    const fs::path whole = dir / "whole";
+    fs::remove_all(whole);
+    REQUIRE(run(binary, ib_case + std::vector<std::string>{"--out", whole.string()}, dir).exit_code == 0);
+    const int steps = read_json(whole / "run.json")["steps"];
+    REQUIRE(steps > 10);
+    const int stop = random_between(1, steps - 1);
+    INFO(binary << ": stopped after step " << stop << " of " << steps);
+    const fs::path out = dir / "sigint";
+    fs::remove_all(out);
+    const auto args = ib_case + std::vector<std::string>{"--out", out.string()};
+    const Outcome first = run(binary, args + std::vector<std::string>{"--debug-stop-after-steps", std::to_string(stop)}, dir);
+    INFO("stderr: " << first.stderr_text);
+    REQUIRE(first.exit_code == 130);
+    const Outcome second = run(binary, ib_case + std::vector<std::string>{"--resume", out.string(), "--threads", "2"}, dir);
+    INFO("resume stderr: " << second.stderr_text);
+    REQUIRE(second.exit_code == 0);
+    require_same_outputs(out, whole);
+    std::printf("%s --method ib: SIGINT after step %d of %d, resumed on 2 threads: outputs byte-identical\n",
+                binary.c_str(), stop, steps);
+  }
+}
+
 TEST_CASE("reliability: 1 and 2 threads give the same bytes", "[reliability]") {
   const auto t0 = std::chrono::steady_clock::now();
   TempDir dir;
