@@ -274,10 +274,11 @@ TEST_CASE("reliability: bad input exits 2 with a message naming the value, and w
     CHECK(tree(corrupted) == corrupted_tree);
     refused += (o.exit_code == 2) ? 1 : 0;
   }
-  // Not one of the rules above: the immersed-boundary method is refused until it is implemented.
-  const Outcome ib = run(falling_cylinder, std::vector<std::string>{"--method", "ib"} + into_pre, dir);
+  // The immersed-boundary method's own flags (it runs since the IB merge, so `--method ib` alone is
+  // no longer bad input).
+  const Outcome ib = run(falling_cylinder, std::vector<std::string>{"--method", "ib", "--ib-sweeps", "0"} + into_pre, dir);
   CHECK(ib.exit_code == 2);
-  CHECK_THAT(ib.stderr_text, Contains("--method ib"));
+  CHECK_THAT(ib.stderr_text, Contains("--ib-sweeps 0"));
   CHECK(tree(pre) == pre_tree);
   std::printf("bad input: %d of %zu distinct bad inputs refused with exit code 2, nothing written (%.1f s)\n", refused,
               cases.size(), seconds_since(t0));
