@@ -1,6 +1,7 @@
 #pragma once
 // What the tests that run scenario binaries and analysis scripts share: a temporary folder,
 // shell quoting, running a command with its output captured, the numpy interpreter.
+#include "temp_dir.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,25 +19,6 @@ namespace ibsph::test_support {
 namespace fs = std::filesystem;
 
 
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() / ("ibsph_analysis_" + std::to_string(::getpid()) + "_" +
-                                         std::to_string(std::random_device{}()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
 
 // Built by appending: "'" + std::string trips a GCC 12 -Wrestrict false positive.
 inline std::string quoted(const std::string& s) {

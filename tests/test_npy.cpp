@@ -1,6 +1,7 @@
 // The .npy writer and atomic file output. Files are read back by numpy itself (IBSPH_PYTHON),
 // an independent reader, and compared value by value (floats bit-exactly, via float.hex) and
 // byte by byte.
+#include "temp_dir.hpp"
 #include <unistd.h>
 
 #include <atomic>
@@ -26,33 +27,7 @@ using namespace ibsph;
 
 namespace {
 
-// A fresh directory per test, removed with everything in it afterwards.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() / ("ibsph_npy_" + std::to_string(::getpid()) + "_" +
-                                         std::to_string(std::random_device{}()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
-  // Names of everything in the directory, temporaries included, sorted.
-  [[nodiscard]] std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
+using ibsph::test_support::TempDir;
 
 std::string read_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

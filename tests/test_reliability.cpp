@@ -4,6 +4,7 @@
 // an uninterrupted run; and the bytes do not depend on the thread count. The binaries are run as
 // child processes (posix_spawn), with coarse, short cases of a few seconds each; the checkpoint
 // round trip is also tested on the library directly.
+#include "temp_dir.hpp"
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -42,26 +43,7 @@ namespace {
 const std::string falling_cylinder = IBSPH_FALLING_CYLINDER;
 const std::string couette_migration = IBSPH_COUETTE_MIGRATION;
 
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() / ("ibsph_rel_" + std::to_string(::getpid()) + "_" +
-                                         std::to_string(std::random_device{}()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using ibsph::test_support::TempDir;
 
 std::string read_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -2,6 +2,7 @@
 // written from the file format's definition (xml.etree + numpy, no engine code), and compared
 // bit for bit with values the test knows or with the .npy output of the same run.
 // (VTK's own Python module is not installed on the development machines, so it is not used.)
+#include "temp_dir.hpp"
 #include <unistd.h>
 
 #include <atomic>
@@ -26,26 +27,7 @@ using namespace ibsph;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() / ("ibsph_vtk_" + std::to_string(::getpid()) + "_" +
-                                         std::to_string(std::random_device{}()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  [[nodiscard]] const fs::path& path() const { return path_; }
-  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using ibsph::test_support::TempDir;
 
 // Runs tests/vtp_check.py with the given arguments; true if every check held.
 bool vtp_check(const std::string& arguments) {
