@@ -19,10 +19,14 @@ add_dependencies(ibsph_tests falling_cylinder couette_migration)
 # ctest -j2 runs two test processes on the 2-core machines: one OpenMP thread each, passive
 # waiting, so that busy-waiting threads never fight over the cores (tests that compare thread
 # counts set them explicitly).
-# The sanitizer build looks for memory errors and undefined behaviour: it leaves out the long
-# physics runs tagged [long] (a minute of CPU in Release, about an hour under the sanitizers).
+# The sanitizer build looks for memory errors and undefined behaviour in the engine: it leaves out
+# the long physics runs tagged [long] (a minute of CPU in Release, about an hour under the
+# sanitizers) and the tests tagged [scenario] that drive the scenario binaries as processes (exit
+# codes, signals, resume, analysis scripts): each of their runs takes minutes under ASan + UBSan
+# (the coarse 0.05 s falling cylinder: 10 CPU minutes) and they exercise the same engine code as
+# the unit tests.
 set(IBSPH_TEST_SPEC "")
 if(IBSPH_SANITIZE)
-  set(IBSPH_TEST_SPEC TEST_SPEC "~[long]")
+  set(IBSPH_TEST_SPEC TEST_SPEC "~[long]~[scenario]")
 endif()
 catch_discover_tests(ibsph_tests ${IBSPH_TEST_SPEC} PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

@@ -21,7 +21,7 @@ void edit_with_numpy(const TempDir& dir, const std::string& code) {
 }  // namespace
 
 TEST_CASE("analysis: coarse falling_cylinder run with --vtk, figures, --check on it and on a corrupted copy",
-          "[analysis]") {
+          "[analysis][scenario]") {
   TempDir dir;
   const fs::path out = dir / "run";
   {
@@ -90,7 +90,7 @@ TEST_CASE("analysis: coarse falling_cylinder run with --vtk, figures, --check on
 }
 
 TEST_CASE("analysis: couette_migration figures, and --check with the default bounds on the reference curve",
-          "[analysis]") {
+          "[analysis][scenario]") {
   TempDir dir;
   const fs::path out = dir / "run";
   {

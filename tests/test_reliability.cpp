@@ -162,7 +162,7 @@ const std::vector<std::string> couette_case{"--dx",   "2.5e-4", "--t-end",      
 
 }  // namespace
 
-TEST_CASE("reliability: bad input exits 2 with a message naming the value, and writes nothing", "[reliability]") {
+TEST_CASE("reliability: bad input exits 2 with a message naming the value, and writes nothing", "[reliability][scenario]") {
   const auto t0 = std::chrono::steady_clock::now();
   TempDir dir;
   // A folder from an earlier run: every refused run below must leave it exactly as it is.
@@ -268,7 +268,7 @@ TEST_CASE("reliability: bad input exits 2 with a message naming the value, and w
 }
 
 TEST_CASE("reliability: a forced blow-up exits 3 naming step, time and particle, and the last good snapshot loads",
-          "[reliability]") {
+          "[reliability][scenario]") {
   const auto t0 = std::chrono::steady_clock::now();
   TempDir dir;
   const fs::path out = dir / "out";
@@ -314,7 +314,7 @@ expect(len(b) >= 1 and np.all(np.isfinite(b['vy'])), 'bodies.npy loads')
 
 TEST_CASE("reliability: falling_cylinder stopped by SIGINT or SIGTERM and resumed ends with the bytes of an "
           "uninterrupted run",
-          "[reliability]") {
+          "[reliability][scenario]") {
   const auto t0 = std::chrono::steady_clock::now();
   TempDir dir;
   const fs::path whole = dir / "whole";
@@ -379,7 +379,7 @@ TEST_CASE("reliability: falling_cylinder stopped by SIGINT or SIGTERM and resume
 
 TEST_CASE("reliability: couette_migration stopped by SIGINT or killed by SIGKILL and resumed ends with the bytes "
           "of an uninterrupted run",
-          "[reliability]") {
+          "[reliability][scenario]") {
   const auto t0 = std::chrono::steady_clock::now();
   TempDir dir;
   const fs::path whole = dir / "whole";
@@ -444,7 +444,7 @@ TEST_CASE("reliability: couette_migration stopped by SIGINT or killed by SIGKILL
 
 TEST_CASE("reliability: both scenarios with --method ib stopped by SIGINT and resumed end with the bytes of an "
           "uninterrupted run, on 1 or 2 threads",
-          "[reliability][ib]") {
+          "[reliability][ib][scenario]") {
   TempDir dir;
   for (const auto& [binary, base] : {std::pair{falling_cylinder, falling_case}, std::pair{couette_migration, couette_case}}) {
     const auto ib_case = base + std::vector<std::string>{"--method", "ib"};
@@ -470,7 +470,7 @@ TEST_CASE("reliability: both scenarios with --method ib stopped by SIGINT and re
   }
 }
 
-TEST_CASE("reliability: 1 and 2 threads give the same bytes", "[reliability]") {
+TEST_CASE("reliability: 1 and 2 threads give the same bytes", "[reliability][scenario]") {
   const auto t0 = std::chrono::steady_clock::now();
   TempDir dir;
   for (const auto* binary : {&falling_cylinder, &couette_migration}) {
