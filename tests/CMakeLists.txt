@@ -24,9 +24,10 @@ add_dependencies(ibsph_tests falling_cylinder couette_migration)
 # sanitizers) and the tests tagged [scenario] that drive the scenario binaries as processes (exit
 # codes, signals, resume, analysis scripts): each of their runs takes minutes under ASan + UBSan
 # (the coarse 0.05 s falling cylinder: 10 CPU minutes) and they exercise the same engine code as
-# the unit tests.
+# the unit tests. A test spec that only excludes would select the hidden tests ([.flows-fine],
+# the fine-resolution convergence runs): ~[.] keeps them out as in a plain run.
 set(IBSPH_TEST_SPEC "")
 if(IBSPH_SANITIZE)
-  set(IBSPH_TEST_SPEC TEST_SPEC "~[long]~[scenario]")
+  set(IBSPH_TEST_SPEC TEST_SPEC "~[long]~[scenario]~[.]")
 endif()
 catch_discover_tests(ibsph_tests ${IBSPH_TEST_SPEC} PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
