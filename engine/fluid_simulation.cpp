@@ -105,6 +105,7 @@ FluidSimulation::FluidSimulation(const FluidParameters& params, const SearchDoma
   rho_n_ = scratch("rho_n", 1.0);
   bax_ = scratch("boundary_ax");
   bay_ = scratch("boundary_ay");
+  p_lagged_ = scratch("p_lagged");
   shift_x_ = scratch("shift_x");
   shift_y_ = scratch("shift_y");
 }
@@ -412,6 +413,9 @@ void FluidSimulation::pass_renormalised_velocity_derivatives() {
 
 void FluidSimulation::pass_boundary_pressure() {
   const auto ctx = pair_context();
+  // The facing-surface terms of eq. 13 read the boundary pressures of the previous evaluation from
+  // a copy, so that no block reads a value another block has already overwritten.
+  std::ranges::copy(store_[f_.p], store_[p_lagged_].begin());
   const kernels::BoundaryPressureIn in{
       {store_[bxx_], store_[bxy_], store_[byy_]},
       store_[f_.rho],
@@ -419,6 +423,7 @@ void FluidSimulation::pass_boundary_pressure() {
       {store_[f_.nx], store_[f_.ny]},
       {store_[bax_], store_[bay_]},
       {store_[lap_vx_], store_[lap_vy_]},
+      store_[p_lagged_],
       params_.mu / params_.rho0,
       params_.body_force.x,
       params_.body_force.y,

@@ -202,6 +202,7 @@ class FluidSimulation {
   FieldId<double> ax_, ay_, drho_dt_;                   // rates
   FieldId<double> vx_n_, vy_n_, rho_n_;                 // state n kept through the stages
   FieldId<double> bax_, bay_;                           // boundary particle acceleration
+  FieldId<double> p_lagged_;                            // p before the boundary-pressure pass (eq. 13)
   FieldId<double> shift_x_, shift_y_;                   // eq. 30 displacement
 
   // Carried from one step to the next, like the state fields and the bodies: whatever is added

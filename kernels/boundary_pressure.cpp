@@ -18,25 +18,29 @@ void boundary_pressure(const PairContext& ctx, const BoundaryPressureIn& in, std
       double num = 0, den = 0, shepard = 0, lap_x = 0, lap_y = 0;
       for (int64_t k = 0; k < rows; ++k) {
         const int32_t j = nb.row(b, k)[lane];
-        if (j == i || in.kind[j] != 0) continue;
+        if (j == i) continue;
+        const bool fluid = in.kind[j] == 0;
+        if (!fluid && nx * in.normal.x[j] + ny * in.normal.y[j] >= in.facing_cos) continue;
         double dx = xi - ctx.x[j], dy = yi - ctx.y[j];
         ctx.box.minimum_image(dx, dy);
         const double r = std::sqrt(dx * dx + dy * dy);
         const double omega = ctx.volume[j];
         const double f = w.derivative_over_r(r);  // grad W_ij = f r_ij
         const double proj = omega * f * (dx * bnx + dy * bny) / (0.5 * (rhoi + in.rho[j]));
-        num += proj * p[j];
+        num += proj * (fluid ? p[j] : in.p_lagged[j]);
         den += proj;
+        if (!fluid) continue;
         const double ww = omega * w.value(r);
         shepard += ww;
         lap_x += ww * in.lap_v.x[j];
         lap_y += ww * in.lap_v.y[j];
       }
-      if (den == 0 || shepard == 0) {
+      if (den == 0) {
         p[i] = in.p0;
         continue;
       }
-      const double visc_n = in.nu * (lap_x * nx + lap_y * ny) / shepard;
+      // Across a fluid-free gap there are only facing neighbours: no viscous term to average.
+      const double visc_n = shepard > 0 ? in.nu * (lap_x * nx + lap_y * ny) / shepard : 0.0;
       const double rhs = -(in.acceleration.x[i] * nx + in.acceleration.y[i] * ny) + visc_n +
                          in.body_force_x * nx + in.body_force_y * ny;
       p[i] = (num - rhs) / den;

@@ -4,13 +4,18 @@
 //   P_i = [ sum_j omega_j P_j / rhobar_ij (B_i . grad W_ij) . n_i - rhs_i ]
 //         / [ sum_j omega_j / rhobar_ij (B_i . grad W_ij) . n_i ],
 //   rhs_i = (-a_i + nu <lap V>_i + b) . n_i,
-// j over the FLUID neighbours of i [choice, DESIGN 3.6: boundary neighbours lie along the surface,
-// where (B_i . grad W_ij) . n_i is small, and their pressure would be lagged], rhobar with the
-// lagged rho_i, b the uniform body force on the fluid (eq. 11 with a body force; zero in the
+// j over the fluid neighbours of i and over the boundary neighbours on a FACING surface
+// (n_i . n_j < facing_cos), the latter with their lagged pressure [choice, DESIGN 3.6]. Boundary
+// neighbours on i's own surface lie along it, where (B_i . grad W_ij) . n_i is small, and are left
+// out. A facing surface is another boundary across a narrow gap (a body settling on a wall): as the
+// fluid is squeezed out, the facing particles become the only neighbours in the normal direction,
+// and without them each side extrapolates the lateral fluid's pressure on its own (measured: wall
+// +460 Pa, body -110 Pa across a fluid-free gap of 1.13 dx0, then a blow-up). rhobar uses the
+// lagged rho_i; b is the uniform body force on the fluid (eq. 11 with a body force; zero in the
 // paper's cases). The viscous term nu <lap V>_i at the boundary particle is the kernel-weighted
 // (Shepard) average of its fluid neighbours' <lap V> (DESIGN 3.12: the one-sided Fatehi-Manzari
 // Laplacian at the boundary particle itself was unstable).
-// A boundary particle without fluid neighbours gets the background pressure p0.
+// A boundary particle with neither fluid nor facing neighbours gets the background pressure p0.
 #include <cstdint>
 #include <span>
 
@@ -25,13 +30,18 @@ struct BoundaryPressureIn {
   VectorIn normal;                // unit normal of boundary particles, pointing into the fluid
   VectorIn acceleration;          // rigid acceleration of boundary particles [m/s^2]
   VectorIn lap_v;                 // <lap V> of fluid particles [1/s]
+  ScalarIn p_lagged;              // pressure of every particle at the previous evaluation [Pa]
   double nu = 0;                  // kinematic viscosity [m^2/s]
   double body_force_x = 0, body_force_y = 0;  // [m/s^2]
   double p0 = 0;                  // background pressure [Pa]
+  // Boundary neighbours with n_i . n_j below this face i: surfaces within 60 degrees of opposite
+  // (a body's underside over a wall: -1; a box corner's two walls: 0; i's own surface: near +1).
+  double facing_cos = -0.5;
 };
 
-// Reads the fluid pressures of `p` and overwrites the boundary entries of `p` (fluid entries are
-// only read, so the update can be in place).
+// Reads the fluid pressures of `p` and the lagged boundary pressures of `p_lagged` (a copy of `p`
+// taken before the pass, so that the result does not depend on the order blocks are done in), and
+// overwrites the boundary entries of `p`.
 void boundary_pressure(const PairContext& ctx, const BoundaryPressureIn& in, std::span<double> p, BlockRange range);
 
 }  // namespace ibsph::kernels

@@ -58,6 +58,19 @@ inline std::string script(const std::string& scenario) {
   return python() + " " + quoted(std::string(IBSPH_SOURCE_DIR) + "/scenarios/" + scenario + "/analyse.py");
 }
 
+// Runs a Python script against numpy (with json, sys, np and expect(ok, what) defined) in `dir`;
+// true if it exits 0. A failed expect() prints what failed to stderr.
+inline bool numpy_check(const TempDir& dir, const std::string& body) {
+  const fs::path file = dir / "check.py";
+  std::ofstream(file) << "import json, sys\nimport numpy as np\n\n"
+                         "def expect(ok, what):\n"
+                         "    if not ok:\n"
+                         "        sys.stderr.write('numpy check failed: ' + what + '\\n')\n"
+                         "        sys.exit(1)\n\n"
+                      << body << "\n";
+  return std::system((python() + " " + quoted(file)).c_str()) == 0;
+}
+
 inline bool is_png(const fs::path& path) {
   return fs::is_regular_file(path) && read_text(path).substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
 }

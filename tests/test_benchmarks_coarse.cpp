@@ -56,3 +56,40 @@ TEST_CASE("regression: Couette migration, direct, dx0 = 2.5e-4 m, y(t) within 0.
   INFO(check.out);
   CHECK(check.status == 0);
 }
+
+TEST_CASE("regression: falling cylinder released 6 dx0 above the bottom settles where the contact force carries its "
+          "net weight",
+          "[regression][long]") {
+  // The end of the paper's run (t = 0.75-0.8 s at 1e-4 m) in 0.25 s of simulated time: dx0 = 2.5e-4 m,
+  // released at rest with a gap of 6 dx0 (beyond the kernel support, 5.2 dx0), it lands at about
+  // 0.08 s and must come to rest. At rest the fluid carries no force (no hydrostatic pressure,
+  // DESIGN 3.5), so the contact law F0 ((range - gap)/range)^2 = W with F0 = 10 W, range = 2 dx0
+  // puts the gap at g* = 2 (1 - sqrt(0.1)) dx0 = 1.3675 dx0: theory. Measured over the last 0.05 s
+  // (commit with the facing-surface eq. 13): gap 1.3632-1.3675 dx0, max |vy| 1.6e-4 m/s, fluid force
+  // |fy| <= 0.018 W, (fy + contact)/W = 0.9985 on average. The bounds: gap within 0.01 dx0 of g*,
+  // |vy| below 1e-3 m/s (2 % of the fall speed), |fy| below 0.05 W. Before eq. 13 took the facing
+  // surface's particles in, this run blew up at t = 0.077 s on the wall particle under the body.
+  TempDir dir;
+  const fs::path out = dir / "run";
+  const Result r = run(binary(IBSPH_FALLING_CYLINDER) +
+                           " --dx 2.5e-4 --start-y 0.00275 --t-end 0.25 --output-interval 0.002 --snapshot-interval 0"
+                           " --quiet --threads 1 --out " + quoted(out),
+                       dir / "run.log");
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  CHECK(numpy_check(dir, "out = '" + out.string() + "'\n" + R"(
+b = np.load(out + '/bodies.npy')
+R, dx = 0.00125, 2.5e-4
+W = (1250 - 1000) * np.pi * R * R * 9.81
+rest = b[b['t'] >= 0.2 - 1e-9]
+gap = (rest['y'] - R) / dx
+g_star = 2 * (1 - np.sqrt(0.1))
+print('settled: gap %.4f-%.4f dx0 (g* %.4f), max |vy| %.2e m/s, max |fy|/W %.4f' %
+      (gap.min(), gap.max(), g_star, np.abs(rest['vy']).max(), np.abs(rest['fy']).max() / W))
+expect(len(rest) >= 20, 'records over the last 0.05 s')
+expect(np.all(np.abs(gap - g_star) < 0.01), 'gap within 0.01 dx0 of g*')
+expect(np.all(np.abs(rest['vy']) < 1e-3), 'at rest: |vy| < 1e-3 m/s')
+expect(np.all(np.abs(rest['fy']) < 0.05 * W), 'no fluid force at rest: |fy| < 0.05 W')
+expect(np.all((b['y'] - R) / dx > 0.5), 'kept off the wall row')
+)"));
+}

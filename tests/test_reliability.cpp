@@ -4,6 +4,7 @@
 // an uninterrupted run; and the bytes do not depend on the thread count. The binaries are run as
 // child processes (posix_spawn), with coarse, short cases of a few seconds each; the checkpoint
 // round trip is also tested on the library directly.
+#include "scenario_process.hpp"
 #include "temp_dir.hpp"
 #include <fcntl.h>
 #include <signal.h>
@@ -44,6 +45,7 @@ const std::string falling_cylinder = IBSPH_FALLING_CYLINDER;
 const std::string couette_migration = IBSPH_COUETTE_MIGRATION;
 
 using ibsph::test_support::TempDir;
+using ibsph::test_support::numpy_check;
 
 std::string read_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -104,21 +106,6 @@ Outcome run(const std::string& binary, const std::vector<std::string>& args, con
 std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
-}
-
-// Runs a Python script against numpy; true if it exits 0.
-bool numpy_check(const TempDir& dir, const std::string& body) {
-  const std::string python = IBSPH_PYTHON;
-  if (python.empty()) FAIL("numpy is required to read the output back: configure with -DIBSPH_PYTHON=<python3 with numpy>");
-  const fs::path script = dir / "check.py";
-  std::ofstream(script) << "import json, sys\nimport numpy as np\n\n"
-                           "def expect(ok, what):\n"
-                           "    if not ok:\n"
-                           "        sys.stderr.write('numpy check failed: ' + what + '\\n')\n"
-                           "        sys.exit(1)\n\n"
-                        << body << "\n";
-  const std::string command = "'" + python + "' '" + script.string() + "'";
-  return std::system(command.c_str()) == 0;
 }
 
 nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(read_bytes(path)); }
