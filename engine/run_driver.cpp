@@ -332,7 +332,9 @@ int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann
       sim.step();
       if (sim.time() >= next_record || sim.time() >= settings.t_end) {
         record_bodies(sim, bodies);
-        while (next_record <= sim.time()) next_record += settings.output_interval > 0 ? settings.output_interval : INFINITY;
+        // An interval of 0 records every step: next_record stays at or below the time.
+        if (settings.output_interval > 0)
+          while (next_record <= sim.time()) next_record += settings.output_interval;
       }
       if (sim.time() >= next_snapshot) {
         snapshot();

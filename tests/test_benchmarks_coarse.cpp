@@ -61,7 +61,7 @@ TEST_CASE("regression: falling cylinder released 6 dx0 above the bottom settles 
           "net weight",
           "[regression][long]") {
   // The end of the paper's run (t = 0.75-0.8 s at 1e-4 m) in 0.25 s of simulated time: dx0 = 2.5e-4 m,
-  // released at rest with a gap of 6 dx0 (beyond the kernel support, 5.2 dx0), it lands at about
+  // released at rest with a gap of 6 dx0 (beyond the kernel support, 2.6 dx0), it lands at about
   // 0.08 s and must come to rest. At rest the fluid carries no force (no hydrostatic pressure,
   // DESIGN 3.5), so the contact law F0 ((range - gap)/range)^2 = W with F0 = 10 W, range = 2 dx0
   // puts the gap at g* = 2 (1 - sqrt(0.1)) dx0 = 1.3675 dx0: theory. Measured over the last 0.05 s

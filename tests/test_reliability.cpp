@@ -551,3 +551,20 @@ TEST_CASE("checkpoint: save_state / load_state continue a simulation bit-exactly
     REQUIRE_THROWS_AS(c->load_state(cut), CheckpointError);
   }
 }
+
+TEST_CASE("reliability: --output-interval 0 records the body at every step", "[reliability][scenario]") {
+  TempDir dir;
+  const fs::path out = dir / "run";
+  const Outcome o = run(couette_migration,
+                        {"--dx", "2.5e-4", "--t-end", "0.01", "--output-interval", "0", "--quiet", "--out", out.string()}, dir);
+  INFO(o.stderr_text);
+  REQUIRE(o.exit_code == 0);
+  REQUIRE(numpy_check(dir, "out = '" + out.string() + "'\n" + R"(
+run = json.load(open(out + '/run.json'))
+b = np.load(out + '/bodies.npy')
+expect(run['steps'] >= 20, 'a few dozen steps')
+expect(len(b) == run['steps'] + 1, 'the t = 0 row and one per step: %d rows for %d steps' % (len(b), run['steps']))
+expect(b['t'][0] == 0, 'the first row at t = 0')
+expect(np.all(np.diff(b['t']) > 0), 'times increasing')
+)"));
+}

@@ -46,7 +46,7 @@ inline void add_common_options(CLI::App& app, CommonOptions& o, double t_end, do
   o.run.out = default_out;
   app.add_option("--out", o.run.out, "output folder")->capture_default_str();
   app.add_option("--t-end", o.run.t_end, "simulated end time [s]")->capture_default_str();
-  app.add_option("--output-interval", o.run.output_interval, "interval of the body records in bodies.npy [s]")
+  app.add_option("--output-interval", o.run.output_interval, "interval of the body records in bodies.npy [s] (0: every step)")
       ->capture_default_str();
   app.add_option("--snapshot-interval", o.run.snapshot_interval,
                  "interval of the particle snapshots [s] (0: first and last only)")
