@@ -24,7 +24,8 @@ std::unique_ptr<FluidSimulation> make_falling_cylinder(int sweeps, BodyMethod me
   p.rho0 = 1000;
   p.mu = 0.01;
   p.c = 1.0;
-  p.beta = 0.02;
+  p.shifting = ShiftingLaw::fickian;  // the scenario's default law, A = 2
+  p.fickian_a = 2;
   p.gravity = {0, -9.81};
   p.body_method = method;
   p.ib_sweeps = sweeps;

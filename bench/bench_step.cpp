@@ -1,10 +1,21 @@
-// Whole-step benchmark (issue 4): one predictor-corrector step (both stages, Morton sort,
-// neighbour search, shifting) of a closed box of fluid with one wall layer, in particle-steps per
-// second, at three sizes and 1 and 2 threads. Each pass of the stage pipeline is also timed alone.
+// Whole-step benchmark (issues 4 and 8): one predictor-corrector step (both stages, Morton sort,
+// neighbour search, Fickian shifting as in the scenarios) of a closed box of fluid with one wall
+// layer, in particle-steps per second, from 3e4 to 2e6 particles, on 1 and 2 threads. Each pair
+// pass of the pipeline is also timed alone, in pairs per second and as a flop rate against the
+// machine's peak, which BM_machine_peak measures (see flops_per_pair below for the counting).
+// GCC 12 false positive in its AVX-512 headers (GCC bug 105593), see kernels/derivatives.cpp.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
+#include <string>
+
+#include <xsimd/xsimd.hpp>
 
 #include "engine/fluid_simulation.hpp"
 #include "engine/parallel.hpp"
@@ -23,7 +34,8 @@ std::unique_ptr<FluidSimulation> make_box(int32_t total_particles) {
   p.rho0 = 1000;
   p.mu = 1e-2;
   p.c = 1.0;
-  p.beta = 0.02;
+  p.shifting = ShiftingLaw::fickian;  // the scenarios' default law, A = 2
+  p.fickian_a = 2;
   auto sim = std::make_unique<FluidSimulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
   const int32_t wall = sim->add_wall({});
   sim->add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
@@ -39,6 +51,59 @@ std::unique_ptr<FluidSimulation> make_box(int32_t total_particles) {
   return sim;
 }
 
+// ---- the machine's peak -----------------------------------------------------------------------
+// Double-precision FMA throughput of one core with the build's SIMD width: 16 independent chains
+// of batch FMAs (more than the FMA latency times the FMA ports, so the chains never wait), 2
+// flops per lane per FMA. With 2 threads every thread runs its own chains: the peak of 2 cores.
+double fma_chains(int64_t iterations) {
+  using batch = xsimd::batch<double>;
+  constexpr int chains = 16;
+  batch acc[chains];
+  for (int c = 0; c < chains; ++c) acc[c] = batch(1.0 + 1e-3 * c);
+  const batch m(0.999999), a(1e-6);  // acc -> 1: no overflow, no denormals
+  for (int64_t k = 0; k < iterations; ++k)
+    for (int c = 0; c < chains; ++c) acc[c] = xsimd::fma(acc[c], m, a);
+  batch sum(0.0);
+  for (int c = 0; c < chains; ++c) sum += acc[c];
+  return xsimd::hadd(sum);
+}
+constexpr double flops_per_fma_iteration = 16.0 * double(xsimd::batch<double>::size) * 2.0;
+
+void BM_machine_peak(benchmark::State& state) {
+  set_threads(int(state.range(0)));
+  constexpr int64_t iterations = 1 << 22;
+  double sink = 0;
+  for (auto _ : state) {
+#pragma omp parallel reduction(+ : sink)
+    sink += fma_chains(iterations);
+  }
+  benchmark::DoNotOptimize(sink);
+  state.counters["flops"] = benchmark::Counter(double(state.iterations()) * max_threads() * iterations *
+                                                   flops_per_fma_iteration,
+                                               benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_machine_peak)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Flops per listed pair of each pair pass, counted by hand from the pair functions in kernels/
+// (add, subtract, multiply, divide and square root 1 each, an FMA 2; min/max/select/rounding 0),
+// for the SIMD loop. Common to all: the pair geometry of renormalisation.hpp's pair_geometry
+// (r_ij 2, minimum image 6, r^2 3, sqrt 1, F(r) 5, omega_j F 1) = 18.
+//   renormalised_velocity_derivatives: geometry 18, v = w / r^2 2, the B/Bh moments 38,
+//     grad V sums 12, the three v r r products 6, the Laplacian sums 12            = 88
+//   pressure_gradient: geometry 18, 2 (P_j - P_i) / (rho_i + rho_j) w 5, sums 4   = 27
+//   pressure_second_derivatives: geometry 18, v 2, G_j - G_i 2, pressure term 4,
+//     eq. 10 sums 13, eq. 9 divergence sums 10                                     = 49
+//   shifting_displacements (Fickian): geometry 18, sqrt 1, W(r) 9, (W/W0)^4 term 6,
+//     sums 4                                                                        = 38
+// Only real pairs are counted, not the padding entries of the blocks (which the loops also
+// compute), so the rates are the useful flops.
+const std::map<std::string, double, std::less<>> flops_per_pair = {
+    {"renormalised_velocity_derivatives", 88},
+    {"pressure_gradient", 27},
+    {"pressure_second_derivatives", 49},
+    {"shifting_displacements", 38},
+};
+
 void BM_whole_step(benchmark::State& state) {
   set_threads(int(state.range(1)));
   auto sim = make_box(int32_t(state.range(0)));
@@ -48,9 +113,13 @@ void BM_whole_step(benchmark::State& state) {
   state.SetItemsProcessed(int64_t(state.iterations() * n));
   state.counters["particles"] = n;
   state.counters["pairs_per_particle"] = double(sim->search().pairs()) / n;
+  state.counters["entries_per_particle"] = double(sim->search().entries()) / n;  // with the block padding
+  // Cost per particle-step (the size sweep's flatness measure, issue 8 item 2).
+  state.counters["ns_per_particle_step"] =
+      benchmark::Counter(double(state.iterations()) * n * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_whole_step)
-    ->ArgsProduct({{30000, 120000, 480000}, {1, 2}})
+    ->ArgsProduct({{30000, 120000, 480000, 2000000}, {1, 2}})
     ->ArgNames({"particles", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
@@ -60,15 +129,20 @@ void BM_pipeline_pass(benchmark::State& state) {
   auto sim = make_box(120000);
   sim->step();
   sim->prepare_step();
-  const auto passes = FluidSimulation::pipeline_passes();
+  auto passes = FluidSimulation::pipeline_passes();
+  passes.push_back("shifting_displacements");
   const auto name = passes[std::size_t(state.range(0))];
   for (const auto pass : passes) sim->run_pass(pass);  // every input of every pass is computed
   for (auto _ : state) sim->run_pass(name);
   state.SetLabel(std::string(name));
-  state.SetItemsProcessed(int64_t(state.iterations()) * sim->search().pairs());  // pairs per second
+  const double pairs = double(state.iterations()) * double(sim->search().pairs());
+  state.SetItemsProcessed(int64_t(pairs));  // pairs per second
+  if (const auto f = flops_per_pair.find(name); f != flops_per_pair.end()) {
+    state.counters["flops"] = benchmark::Counter(pairs * f->second, benchmark::Counter::kIsRate);
+  }
 }
 BENCHMARK(BM_pipeline_pass)
-    ->ArgsProduct({benchmark::CreateDenseRange(0, 8, 1), {1, 2}})
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 9, 1), {1, 2}})
     ->ArgNames({"pass", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

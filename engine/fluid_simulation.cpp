@@ -245,6 +245,10 @@ void FluidSimulation::run_pass(std::string_view name) {
   if (name == "rates") return pass_rates();
   if (name == "immersed_boundary") return pass_immersed_boundary();
   if (name == "body_forces") return pass_body_forces();
+  if (name == "shifting_displacements") {  // not a stage pass: after the step (bench hook)
+    shifting_displacements(1.0);
+    return;
+  }
   throw std::invalid_argument("run_pass: unknown pass '" + std::string(name) + "'");
 }
 
@@ -542,6 +546,33 @@ void FluidSimulation::stage(int which) {
   stage_update(which);
 }
 
+bool FluidSimulation::shifting_displacements(double vmax2) {
+  // The shifting displacements dr of the fluid particles at r^{n+1} into shift_x_, shift_y_;
+  // false when shifting is off (or nothing moves), and then dr is not computed.
+  const bool shifting_on = params_.shifting == ShiftingLaw::xu_eq30 ? params_.beta > 0 : params_.fickian_a > 0;
+  if (!shifting_on || !(vmax2 > 0)) return false;
+  // Shifting at r^{n+1}, with the neighbour blocks of r^n: the step moves particles by about
+  // 0.03 dx0, far inside the support, and pairs beyond it are dropped by the r < h test.
+  const auto kind = store_[f_.kind];
+  const double dt = dt_;
+  const auto ctx = pair_context();
+  const kernels::VectorOut dr{store_[shift_x_], store_[shift_y_]};
+  const kernels::VectorIn normal{store_[f_.nx], store_[f_.ny]};
+  if (params_.shifting == ShiftingLaw::xu_eq30) {
+    const kernels::ShiftingIn in{kind, normal, params_.beta * std::sqrt(vmax2) * dt, params_.dx0};
+    for_each_block_range(ctx.blocks.n_blocks(),
+                         [&](kernels::BlockRange r) { kernels::shifting_displacement(ctx, in, dr, r); });
+  } else {
+    // omega_j from the end-of-step density (the volumes pass of the corrector is one stage old).
+    pass_volumes();
+    const kernels::FickianShiftingIn in{kind, normal, params_.fickian_a * 0.5 * kernel_.h * std::sqrt(vmax2) * dt,
+                                        kernel_.value(params_.dx0), 0.2, params_.dx0};
+    for_each_block_range(ctx.blocks.n_blocks(),
+                         [&](kernels::BlockRange r) { kernels::fickian_shifting_displacement(ctx, in, dr, r); });
+  }
+  return true;
+}
+
 void FluidSimulation::advect_and_shift() {
   const int32_t n = store_.size();
   const auto kind = store_[f_.kind];
@@ -562,26 +593,7 @@ void FluidSimulation::advect_and_shift() {
   // V_max over fluid particles, the same bits on any thread count (NaN if a velocity is NaN).
   const double vmax2 =
       parallel_max(n, 0.0, [&](int32_t i) { return is_fluid(kind[i]) ? vx[i] * vx[i] + vy[i] * vy[i] : 0.0; });
-  const bool shifting_on = params_.shifting == ShiftingLaw::xu_eq30 ? params_.beta > 0 : params_.fickian_a > 0;
-  if (shifting_on && vmax2 > 0) {
-    // Shifting at r^{n+1}, with the neighbour blocks of r^n: the step moves particles by about
-    // 0.03 dx0, far inside the support, and pairs beyond it are dropped by the r < h test.
-    const auto ctx = pair_context();
-    const kernels::VectorOut dr{store_[shift_x_], store_[shift_y_]};
-    const kernels::VectorIn normal{store_[f_.nx], store_[f_.ny]};
-    if (params_.shifting == ShiftingLaw::xu_eq30) {
-      const kernels::ShiftingIn in{kind, normal, params_.beta * std::sqrt(vmax2) * dt,
-                                   params_.dx0};
-      for_each_block_range(ctx.blocks.n_blocks(),
-                           [&](kernels::BlockRange r) { kernels::shifting_displacement(ctx, in, dr, r); });
-    } else {
-      // omega_j from the end-of-step density (the volumes pass of the corrector is one stage old).
-      pass_volumes();
-      const kernels::FickianShiftingIn in{kind, normal, params_.fickian_a * 0.5 * kernel_.h * std::sqrt(vmax2) * dt,
-                                          kernel_.value(params_.dx0), 0.2, params_.dx0};
-      for_each_block_range(ctx.blocks.n_blocks(),
-                           [&](kernels::BlockRange r) { kernels::fickian_shifting_displacement(ctx, in, dr, r); });
-    }
+  if (shifting_displacements(vmax2)) {
     const auto sx = store_[shift_x_], sy = store_[shift_y_];
 #pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
     for (int32_t i = 0; i < n; ++i) {

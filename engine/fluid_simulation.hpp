@@ -142,7 +142,8 @@ class FluidSimulation {
   // Names of the passes of one stage, in order (DESIGN 3.10).
   static std::vector<std::string_view> pipeline_passes();
   void prepare_step();                  // sort, neighbour blocks, dt (start of a step)
-  void run_pass(std::string_view name);  // one pass of a stage, on the current state
+  // One pass of a stage on the current state, or "shifting_displacements" (dr only, not applied).
+  void run_pass(std::string_view name);
 
   // ---- state --------------------------------------------------------------------------------
   [[nodiscard]] ParticleStore& store() { return store_; }
@@ -175,6 +176,7 @@ class FluidSimulation {
   void direct_body_forces();
   void stage_update(int which);
   void advect_and_shift();
+  bool shifting_displacements(double vmax2);
   void compute_time_step();
   void check_state() const;
   // Named numbers that identify the case (parameters, domain, walls, bodies) for checkpoints.

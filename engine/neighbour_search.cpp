@@ -1,6 +1,7 @@
 #include "engine/neighbour_search.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 #include <cmath>
 #include <numeric>
@@ -9,10 +10,25 @@
 
 #include "engine/morton.hpp"
 #include "engine/parallel.hpp"
+#include "kernels/simd.hpp"
 
 namespace ibsph {
 
 namespace {
+using kernels::batch_d;
+using kernels::simd_width;
+
+// Bit l set when lane l of the comparison is true.
+uint32_t lane_bits(const kernels::batch_bool_d& m) {
+#if defined(__AVX512F__)
+  return static_cast<uint32_t>(static_cast<__mmask8>(m));
+#elif defined(__AVX__)
+  return static_cast<uint32_t>(_mm256_movemask_pd(m));
+#else
+  return static_cast<uint32_t>(_mm_movemask_pd(m));
+#endif
+}
+
 std::string num(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -119,17 +135,27 @@ void NeighbourSearch::bin(std::span<const double> x, std::span<const double> y, 
   particle_cell_.resize(std::size_t(n));
   particle_bucket_.resize(std::size_t(n));
   order_.resize(std::size_t(n));
+  // The first non-finite position is reported (found after the parallel loop, so the message
+  // names the same particle on any thread count).
+  int32_t first_bad = n;
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
-      throw std::runtime_error("neighbour search: particle " + std::to_string(i) + " has a non-finite position (" +
-                               num(x[i]) + ", " + num(y[i]) + ")");
+      first_bad = std::min(first_bad, i);
+      particle_cell_[std::size_t(i)] = 0;
+      particle_bucket_[std::size_t(i)] = 0;
+      continue;
     }
     const auto [c, s] = cell_of(x[i], y[i]);
     particle_cell_[std::size_t(i)] = c;
-    const int32_t bucket = c * sub + (order_within_cells ? s : 0);
-    particle_bucket_[std::size_t(i)] = bucket;
-    ++bucket_begin_[std::size_t(bucket) + 1];
+    particle_bucket_[std::size_t(i)] = c * sub + (order_within_cells ? s : 0);
   }
+  if (first_bad < n) {
+    const auto i = std::size_t(first_bad);
+    throw std::runtime_error("neighbour search: particle " + std::to_string(first_bad) +
+                             " has a non-finite position (" + num(x[i]) + ", " + num(y[i]) + ")");
+  }
+  for (int32_t i = 0; i < n; ++i) ++bucket_begin_[std::size_t(particle_bucket_[std::size_t(i)]) + 1];
   for (std::size_t k = 1; k < bucket_begin_.size(); ++k) bucket_begin_[k] += bucket_begin_[k - 1];
   for (std::size_t c = 0; c <= n_cells; ++c) cell_begin_[c] = bucket_begin_[c * std::size_t(sub)];
   // Stable counting sort: order_[slot] = particle.
@@ -147,6 +173,18 @@ void NeighbourSearch::build(const ParticleStore& store, FieldId<double> x, Field
   const auto xs = store[x];
   const auto ys = store[y];
   bin(xs, ys, n, false);
+  // Positions in slot order, padded by one SIMD batch (the padding is NaN: its
+  // distance test is false), so that list_neighbours reads each cell's candidates contiguously.
+  const std::size_t padded = (std::size_t(n) + simd_width - 1) / simd_width * simd_width + simd_width;
+  slot_x_.resize(padded);
+  slot_y_.resize(padded);
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
+  for (int32_t s = 0; s < n; ++s) {
+    slot_x_[std::size_t(s)] = xs[std::size_t(order_[std::size_t(s)])];
+    slot_y_[std::size_t(s)] = ys[std::size_t(order_[std::size_t(s)])];
+  }
+  std::fill(slot_x_.begin() + n, slot_x_.end(), std::numeric_limits<double>::quiet_NaN());
+  std::fill(slot_y_.begin() + n, slot_y_.end(), std::numeric_limits<double>::quiet_NaN());
   list_neighbours(xs, ys, n);
 }
 
@@ -183,17 +221,29 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
         list.clear();
         const int32_t i = b * lanes + l;
         if (i >= n) continue;
-        const double xi = x[i], yi = y[i];
+        const batch_d xi(x[i]), yi(y[i]);
         for (int32_t c : adjacent_[std::size_t(particle_cell_[std::size_t(i)])]) {
           if (c < 0) break;
-          for (int32_t slot = cell_begin_[std::size_t(c)]; slot < cell_begin_[std::size_t(c) + 1]; ++slot) {
-            const int32_t j = order_[std::size_t(slot)];
-            double dx = xi - x[j], dy = yi - y[j];
+          const int32_t end = cell_begin_[std::size_t(c) + 1];
+          // A cell's candidates are contiguous slots of the slot-ordered copies: one SIMD distance
+          // test per simd_width candidates, then the hits in slot order (the order of the scalar
+          // scan this replaces, so the lists are unchanged).
+          for (int32_t s = cell_begin_[std::size_t(c)]; s < end; s += int32_t(simd_width)) {
+            batch_d dx = xi - batch_d::load_unaligned(slot_x_.data() + s);
+            batch_d dy = yi - batch_d::load_unaligned(slot_y_.data() + s);
             box_.minimum_image(dx, dy);
-            const double r2 = dx * dx + dy * dy;
-            if (j != i && r2 < r2max) {
+            const batch_d r2 = dx * dx + dy * dy;
+            uint32_t hits = lane_bits(r2 < batch_d(r2max));
+            if (end - s < int32_t(simd_width)) hits &= (1u << uint32_t(end - s)) - 1u;
+            if (hits == 0) continue;
+            alignas(simd_alignment) double r2_lane[simd_width];
+            r2.store_aligned(r2_lane);
+            for (; hits != 0; hits &= hits - 1) {
+              const int k = std::countr_zero(hits);
+              const int32_t j = order_[std::size_t(s + k)];
+              if (j == i) continue;
               list.push_back(j);
-              mine.min_r2 = std::min(mine.min_r2, r2);
+              mine.min_r2 = std::min(mine.min_r2, r2_lane[k]);
             }
           }
         }

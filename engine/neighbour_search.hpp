@@ -76,6 +76,7 @@ class NeighbourSearch {
   std::vector<int32_t> bucket_begin_;                     // counting-sort offsets
   std::vector<int32_t> cell_begin_;                       // per cell rank, n_cells + 1
   std::vector<int32_t> order_;                            // sort permutation (old index per new slot)
+  aligned_vector<double> slot_x_, slot_y_;                // positions by slot, NaN-padded (list_neighbours)
   std::vector<int32_t> block_rows_;                       // per block
   struct ThreadLists {                                    // one thread's share of a build
     std::array<std::vector<int32_t>, kernels::block_lanes> lane;

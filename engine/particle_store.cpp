@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "engine/parallel.hpp"
+
 namespace ibsph {
 
 namespace {
@@ -62,7 +64,9 @@ void ParticleStore::permute_columns(std::vector<Column<T>>& columns, aligned_vec
     if (spare.size() != c.data.size()) spare.resize(c.data.size());
     const T* src = c.data.data();
     T* dst = spare.data();
-    for (int32_t k = 0; k < n; ++k) dst[k] = src[old_index[k]];
+    const int32_t* from = old_index.data();
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
+    for (int32_t k = 0; k < n; ++k) dst[k] = src[from[k]];
     std::copy(c.data.begin() + n, c.data.end(), spare.begin() + n);  // padding unchanged
     c.data.swap(spare);  // the old buffer becomes the next column's spare: no allocation
   }

@@ -147,30 +147,40 @@ struct LaneIndex {
   double operator()(const double* base) const { return base[j]; }
 };
 struct BatchIndex {
-  batch_i64 j;
-  // xsimd's element-by-element gather: measured faster than the vgatherqpd instruction on this
-  // host for most passes (kernels/simd.hpp, kernels::gather).
-  batch_d operator()(const double* base) const { return batch_d::gather(base, j); }
+  const int32_t* row;  // simd_width consecutive int32 indices
+  // base[row[l]] for every lane, loaded inline by scalar loads and lane inserts. Measured on the
+  // AVX-512 development host (bench_step, whole step at 1.2e5 particles): xsimd 8.1's
+  // batch::gather is an out-of-line element-by-element insert (12 % of a step in perf), and the
+  // vgatherqpd instruction was slower still for most passes (kernels/simd.hpp).
+  [[gnu::always_inline]] batch_d operator()(const double* base) const {
+#if defined(__AVX512F__)
+    {
+      static_assert(simd_width == 8);
+      const __m128d v01 = _mm_loadh_pd(_mm_load_sd(base + row[0]), base + row[1]);
+      const __m128d v23 = _mm_loadh_pd(_mm_load_sd(base + row[2]), base + row[3]);
+      const __m128d v45 = _mm_loadh_pd(_mm_load_sd(base + row[4]), base + row[5]);
+      const __m128d v67 = _mm_loadh_pd(_mm_load_sd(base + row[6]), base + row[7]);
+      const __m256d lo = _mm256_insertf128_pd(_mm256_zextpd128_pd256(v01), v23, 1);
+      const __m256d hi = _mm256_insertf128_pd(_mm256_zextpd128_pd256(v45), v67, 1);
+      return batch_d(_mm512_insertf64x4(_mm512_zextpd256_pd512(lo), hi, 1));
+    }
+#elif defined(__AVX__)
+    {
+      static_assert(simd_width == 4);
+      const __m128d v01 = _mm_loadh_pd(_mm_load_sd(base + row[0]), base + row[1]);
+      const __m128d v23 = _mm_loadh_pd(_mm_load_sd(base + row[2]), base + row[3]);
+      return batch_d(_mm256_insertf128_pd(_mm256_zextpd128_pd256(v01), v23, 1));
+    }
+#else
+    alignas(64) double v[simd_width];
+    for (std::size_t l = 0; l < simd_width; ++l) v[l] = base[row[l]];
+    return batch_d::load_aligned(v);
+#endif
+  }
 };
 
-// One row of a block (simd_width consecutive int32 indices) widened once for all the gathers of
-// the row (kernels::gather widens per call).
-template <std::size_t W = simd_width>
-inline BatchIndex load_index(const int32_t* row) {
-#if defined(__AVX512F__)
-  if constexpr (W == 8) {
-    return {batch_i64(_mm512_cvtepi32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row))))};
-  }
-#endif
-#if defined(__AVX2__)
-  if constexpr (W == 4) {
-    return {batch_i64(_mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row))))};
-  }
-#endif
-  alignas(64) int64_t wide[W];
-  for (std::size_t l = 0; l < W; ++l) wide[l] = row[l];
-  return {batch_i64::load_aligned(wide)};
-}
+// One row of a block: simd_width consecutive int32 indices.
+inline BatchIndex load_index(const int32_t* row) { return {row}; }
 
 // Raw pointers of the geometry every pair needs.
 struct Geometry {

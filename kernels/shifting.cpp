@@ -1,8 +1,16 @@
+// GCC 12 false positive in its AVX-512 headers (GCC bug 105593), see derivatives.cpp.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
 #include "kernels/shifting.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace ibsph::kernels {
 
@@ -82,48 +90,103 @@ void shifting_displacement(const PairContext& ctx, const ShiftingIn& in, VectorO
   }
 }
 
-void fickian_shifting_displacement(const PairContext& ctx, const FickianShiftingIn& in, VectorOut dr,
-                                   BlockRange range) {
-  const auto& nb = ctx.blocks;
-  const auto& kernel = ctx.kernel;
-  const double h2 = kernel.h * kernel.h;
-  const double inv_w0 = 1.0 / in.w_at_spacing;
-  for (int32_t b = range.begin; b < range.end; ++b) {
-    const int64_t rows = nb.rows(b);
-    for (int lane = 0; lane < block_lanes; ++lane) {
-      const int32_t i = b * block_lanes + lane;
-      if (i >= nb.n_particles) break;
-      dr.x[i] = 0;
-      dr.y[i] = 0;
-      if (in.kind[i] != 0) continue;
-      const double xi = ctx.x[i], yi = ctx.y[i];
-      int32_t nearest_wall = -1;
-      double nearest_wall_r2 = std::numeric_limits<double>::infinity();
-      double sx = 0, sy = 0;
-      for (int64_t k = 0; k < rows; ++k) {
-        const int32_t j = nb.row(b, k)[lane];
-        double dx = xi - ctx.x[j], dy = yi - ctx.y[j];
-        ctx.box.minimum_image(dx, dy);
-        const double r2 = dx * dx + dy * dy;
-        if (j == i || r2 >= h2) continue;
-        const double r = std::sqrt(r2);
-        const double w_ratio = kernel.value(r) * inv_w0;
-        const double w_ratio2 = w_ratio * w_ratio;
-        const double weight = ctx.volume[j] * (1.0 + in.anti_pairing * w_ratio2 * w_ratio2) * kernel.derivative_over_r(r);
-        sx += weight * dx;  // grad_i W_ij = F(r) r_ij
-        sy += weight * dy;
-        if (in.kind[j] != 0 && r2 < nearest_wall_r2) {
-          nearest_wall_r2 = r2;
-          nearest_wall = j;
-        }
+namespace {
+
+// The j index of lane l of a pair (one particle or one SIMD row).
+inline int32_t lane_index(const detail::LaneIndex& j, std::size_t) { return j.j; }
+inline int32_t lane_index(const detail::BatchIndex& j, std::size_t l) { return j.row[l]; }
+
+template <class T>
+inline constexpr std::size_t lanes_of = std::is_same_v<T, double> ? 1 : simd_width;
+
+// Fickian shifting (DESIGN 3.12): dr_i = -D sum_j omega_j (1 + R (W_ij / W(dx0))^4) grad_i W_ij,
+// and the nearest boundary neighbour for the wall-ward limit. Self and padding pairs (r = 0) add
+// nothing, because r_ij = 0; pairs beyond the support add nothing, because W = F = 0 there.
+struct FickianShiftingPass {
+  detail::Geometry g;
+  const uint8_t* kind;
+  int32_t n_particles;
+  double h2, inv_w0, anti_pairing, minus_diffusivity;
+  const FickianShiftingIn* in;
+  const PairContext* ctx;
+  double* dr_x;
+  double* dr_y;
+
+  template <class T>
+  struct Acc {
+    T xi, yi, sx, sy;
+    std::array<double, lanes_of<T>> nearest_r2;
+    std::array<int32_t, lanes_of<T>> nearest;
+  };
+  template <class T>
+  Acc<T> start(int32_t i) const {
+    Acc<T> a{detail::load<T>(g.x + i), detail::load<T>(g.y + i), T(0.0), T(0.0), {}, {}};
+    a.nearest_r2.fill(std::numeric_limits<double>::infinity());
+    a.nearest.fill(-1);
+    return a;
+  }
+  template <class T, class J>
+  void pair(Acc<T>& a, const J& j) const {
+    using std::sqrt;
+    using xsimd::sqrt;
+    const auto p = detail::pair_geometry(g, a.xi, a.yi, j);  // p.w = omega_j F(r)
+    const T w_ratio = g.kernel.value(sqrt(p.r2)) * T(inv_w0);
+    const T w_ratio2 = w_ratio * w_ratio;
+    const T weight = p.w * (T(1.0) + T(anti_pairing) * w_ratio2 * w_ratio2);
+    a.sx += weight * p.dx;  // grad_i W_ij = F(r) r_ij
+    a.sy += weight * p.dy;
+    // The nearest boundary neighbour within the support: most rows have none, so the lanes'
+    // kinds are tested first and the distances looked at only when one is a boundary particle.
+    constexpr std::size_t W = lanes_of<T>;
+    uint32_t boundary = 0;
+    for (std::size_t l = 0; l < W; ++l) boundary |= uint32_t(kind[lane_index(j, l)] != 0) << l;
+    if (boundary == 0) return;
+    alignas(64) double r2[W];
+    detail::store(r2, p.r2);
+    for (; boundary != 0; boundary &= boundary - 1) {
+      const auto l = std::size_t(std::countr_zero(boundary));
+      if (r2[l] < h2 && r2[l] < a.nearest_r2[l]) {
+        a.nearest_r2[l] = r2[l];
+        a.nearest[l] = lane_index(j, l);
       }
-      sx *= -in.diffusivity;
-      sy *= -in.diffusivity;
-      if (nearest_wall >= 0) limit_wallward_shift(ctx, in.normal, in.min_wall_distance, i, nearest_wall, sx, sy);
-      dr.x[i] = sx;
-      dr.y[i] = sy;
     }
   }
+  template <class T>
+  void finish(const Acc<T>& a, int32_t i0) const {
+    constexpr std::size_t W = lanes_of<T>;
+    alignas(64) double sx[W], sy[W];
+    detail::store(sx, a.sx * T(minus_diffusivity));
+    detail::store(sy, a.sy * T(minus_diffusivity));
+    for (std::size_t l = 0; l < W; ++l) {
+      const int32_t i = i0 + int32_t(l);
+      if (i >= n_particles) break;
+      if (kind[i] != 0) {  // boundary particles do not shift
+        sx[l] = sy[l] = 0;
+      } else if (a.nearest[l] >= 0) {
+        limit_wallward_shift(*ctx, in->normal, in->min_wall_distance, i, a.nearest[l], sx[l], sy[l]);
+      }
+      dr_x[i] = sx[l];
+      dr_y[i] = sy[l];
+    }
+  }
+};
+
+}  // namespace
+
+void fickian_shifting_displacement(const PairContext& ctx, const FickianShiftingIn& in, VectorOut dr,
+                                   BlockRange range, LoopKind loop) {
+  const FickianShiftingPass pass{detail::Geometry(ctx),
+                                 in.kind.data(),
+                                 ctx.blocks.n_particles,
+                                 ctx.kernel.h * ctx.kernel.h,
+                                 1.0 / in.w_at_spacing,
+                                 in.anti_pairing,
+                                 -in.diffusivity,
+                                 &in,
+                                 &ctx,
+                                 dr.x.data(),
+                                 dr.y.data()};
+  detail::run_blocks(pass, ctx.blocks, range, loop);
 }
 
 }  // namespace ibsph::kernels

@@ -41,7 +41,8 @@ struct FickianShiftingIn {
   double anti_pairing = 0.2;      // R
   double min_wall_distance = 0;   // wall-ward shifting stops this far from a boundary [m] (dx0)
 };
+// loop: SIMD (one lane per particle of a block) or the scalar reference loop over the same rows.
 void fickian_shifting_displacement(const PairContext& ctx, const FickianShiftingIn& in, VectorOut dr,
-                                   BlockRange range);
+                                   BlockRange range, LoopKind loop = LoopKind::simd);
 
 }  // namespace ibsph::kernels

@@ -7,6 +7,7 @@
 //     for a particle farther away (the rear of a receding body).
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -75,9 +76,9 @@ struct Cloud {
     const ShiftingIn in{kind, {nx, ny}, coefficient, min_wall_distance};
     shifting_displacement(ctx(), in, {dr_x, dr_y}, all());
   }
-  void fickian(double diffusivity = 1.0, double min_wall_distance = dx) {
+  void fickian(double diffusivity = 1.0, double min_wall_distance = dx, LoopKind loop = LoopKind::simd) {
     const FickianShiftingIn in{kind, {nx, ny}, diffusivity, kernel.value(dx), 0.2, min_wall_distance};
-    fickian_shifting_displacement(ctx(), in, {dr_x, dr_y}, all());
+    fickian_shifting_displacement(ctx(), in, {dr_x, dr_y}, all(), loop);
   }
 };
 
@@ -162,5 +163,37 @@ TEST_CASE("shifting: wall-ward shifting stops at dx0 from a one-layer wall", "[s
         REQUIRE(y_new >= dx - 1e-15);  // ...but not past dx0
       }
     }
+  }
+}
+
+TEST_CASE("shifting: the SIMD Fickian pass gives the scalar loop's displacements", "[shifting]") {
+  // A jittered lattice over a one-layer wall (so the wall-ward limit acts on the first rows), in a
+  // strip periodic in x. The two loops sum the same pairs in the same order; they may differ only
+  // by FMA contraction, a few ulps of the largest term, hence the 1e-12 relative bound.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.2 * dx, 0.2 * dx);
+  auto fluid = lattice(24, 12, 1.0);
+  for (auto& p : fluid) {
+    p[0] += jitter(rng);
+    p[1] += jitter(rng);
+  }
+  std::vector<std::array<double, 2>> wall;
+  for (int a = 0; a < 24; ++a) wall.push_back({(a + 0.5) * dx, 0});
+  Cloud c({0, 24 * dx, -dx, 14 * dx, true, false}, fluid, wall);
+  c.fickian(0.05, dx, LoopKind::scalar);
+  const Field sx = c.dr_x, sy = c.dr_y;
+  c.fickian(0.05, dx, LoopKind::simd);
+  double scale = 0, worst = 0;
+  int limited = 0;
+  for (int32_t i = 0; i < c.store.size(); ++i) {
+    scale = std::max(scale, std::hypot(sx[i], sy[i]));
+    worst = std::max(worst, std::hypot(c.dr_x[i] - sx[i], c.dr_y[i] - sy[i]));
+    if (c.kind[i] == 0 && c.store[c.f.y][i] + sy[i] < dx + 1e-12 && sy[i] >= 0) ++limited;
+  }
+  INFO("max |dr| " << scale << ", max |simd - scalar| " << worst << ", particles held at dx0 or pushed off: " << limited);
+  REQUIRE(scale > 0);
+  REQUIRE(worst <= 1e-12 * scale);
+  for (int32_t i = 0; i < c.store.size(); ++i) {
+    if (c.kind[i] != 0) REQUIRE((c.dr_x[i] == 0 && c.dr_y[i] == 0));
   }
 }
