@@ -296,6 +296,7 @@ void FluidSimulation::pass_boundary_kinematics() {
   const auto x = store_[f_.x], y = store_[f_.y];
   auto vx = store_[f_.vx], vy = store_[f_.vy], ax = store_[bax_], ay = store_[bay_];
   const auto box = search_.periodic_box();
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (kind[i] == static_cast<uint8_t>(ParticleKind::wall)) {
       const auto& w = walls_[std::size_t(owner[i])];
@@ -419,7 +420,13 @@ void FluidSimulation::pass_boundary_pressure() {
   const auto ctx = pair_context();
   // The facing-surface terms of eq. 13 read the boundary pressures of the previous evaluation from
   // a copy, so that no block reads a value another block has already overwritten.
-  std::ranges::copy(store_[f_.p], store_[p_lagged_].begin());
+  {
+    const int32_t n = store_.padded_size();
+    const auto p = store_[f_.p];
+    auto lagged = store_[p_lagged_];
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
+    for (int32_t i = 0; i < n; ++i) lagged[i] = p[i];
+  }
   const kernels::BoundaryPressureIn in{
       {store_[bxx_], store_[bxy_], store_[byy_]},
       store_[f_.rho],
@@ -439,6 +446,7 @@ void FluidSimulation::pass_boundary_pressure() {
   const auto kind = store_[f_.kind];
   auto rho = store_[f_.rho];
   const double inv_c2 = 1.0 / (params_.c * params_.c);
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (!is_fluid(kind[i])) rho[i] = params_.rho0 + (p[i] - params_.p0) * inv_c2;
   }
@@ -611,6 +619,7 @@ void FluidSimulation::advect_and_shift() {
   const auto owner = store_[f_.owner];
   const auto rx = store_[ref_x_], ry = store_[ref_y_], rnx = store_[ref_nx_], rny = store_[ref_ny_];
   auto nx = store_[f_.nx], ny = store_[f_.ny];
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (kind[i] == static_cast<uint8_t>(ParticleKind::body)) {
       const auto& b = bodies_[std::size_t(owner[i])];
@@ -631,7 +640,18 @@ void FluidSimulation::check_state() const {
   const auto x = store_[f_.x], y = store_[f_.y], vx = store_[f_.vx], vy = store_[f_.vy], rho = store_[f_.rho];
   const auto id = store_[f_.id];
   const double bound = params_.max_density_ratio;
+  const auto bad = [&](int32_t i) {
+    const bool finite = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(vx[i]) && std::isfinite(vy[i]) &&
+                        std::isfinite(rho[i]);
+    return !finite || !(std::abs(rho[i] / params_.rho0 - 1.0) <= bound);
+  };
+  // The first bad particle (the lowest index, on any thread count) is the one reported.
+  int32_t first_bad = n;
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
+    if (bad(i)) first_bad = std::min(first_bad, i);
+  }
+  for (int32_t i = first_bad; i < n; ++i) {
     const bool finite = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(vx[i]) && std::isfinite(vy[i]) &&
                         std::isfinite(rho[i]);
     const double ratio = rho[i] / params_.rho0 - 1.0;

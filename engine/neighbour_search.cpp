@@ -259,17 +259,21 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
         for (std::size_t k = 0; k < rows; ++k) mine.entries[base + k * lanes + std::size_t(l)] = k < list.size() ? list[k] : self;
       }
     }
+    // Block offsets once every thread's rows are known, then each thread copies its own share.
+#pragma omp barrier
+#pragma omp single
+    {
+      block_begin_[0] = 0;
+      for (int32_t b = 0; b < n_blocks; ++b)
+        block_begin_[std::size_t(b) + 1] = block_begin_[std::size_t(b)] + int64_t(block_rows_[std::size_t(b)]) * lanes;
+      neighbour_.resize(std::size_t(block_begin_.back()));
+    }
+    if (!mine.entries.empty()) {
+      std::copy(mine.entries.begin(), mine.entries.end(), neighbour_.begin() + block_begin_[std::size_t(mine.first_block)]);
+    }
   }
-  block_begin_[0] = 0;
-  for (int32_t b = 0; b < n_blocks; ++b)
-    block_begin_[std::size_t(b) + 1] = block_begin_[std::size_t(b)] + int64_t(block_rows_[std::size_t(b)]) * lanes;
-  neighbour_.resize(std::size_t(block_begin_.back()));
   pairs_ = 0;
   double min_r2 = std::numeric_limits<double>::infinity();
-  for (const auto& t : per_thread_) {
-    if (t.entries.empty()) continue;
-    std::copy(t.entries.begin(), t.entries.end(), neighbour_.begin() + block_begin_[std::size_t(t.first_block)]);
-  }
   for (auto& t : per_thread_) {
     pairs_ += t.pairs;
     min_r2 = std::min(min_r2, t.min_r2);

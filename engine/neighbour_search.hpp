@@ -9,6 +9,7 @@
 // minimum-image distances across periodic directions.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <utility>
 #include <vector>
@@ -83,7 +84,7 @@ class NeighbourSearch {
     std::vector<int32_t> entries;
     int32_t first_block = 0;
     int64_t pairs = 0;
-    double min_r2 = 0;
+    double min_r2 = std::numeric_limits<double>::infinity();  // a thread that lists nothing adds no pair
   };
   std::vector<ThreadLists> per_thread_;
   std::vector<int64_t> block_begin_;

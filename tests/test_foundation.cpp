@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include "engine/morton.hpp"
 #include "engine/neighbour_search.hpp"
+#include "engine/parallel.hpp"
 #include "engine/particle_store.hpp"
 #include "kernels/wendland.hpp"
 
@@ -191,18 +193,43 @@ TEST_CASE("neighbour search returns exactly the brute-force pairs", "[foundation
   Cloud c;
   fill_cloud(c, n, lx, ly, layout, uint32_t(n + 17 * int(layout)));
   SearchDomain domain{0.0, lx, 0.0, ly, periodic.first, periodic.second};
+  // On 2 threads as well: the 1000-particle cloud is below the parallel threshold, so one of the
+  // two threads' lists stays empty (its minimum distance once defaulted to 0: dt = 0).
+  const int threads = GENERATE(1, 2);
+  // 2 threads: below the parallel threshold (1e3) and above it (2e4); at 1e5 nothing differs from
+  // 2e4 but the brute-force time.
+  if (threads == 2 && n > 20000) return;
+  const int threads_before = max_threads();
+  set_threads(threads);
   NeighbourSearch search(domain, radius);
   search.sort(c.store, c.f.x, c.f.y);
   search.build(c.store, c.f.x, c.f.y);
+  set_threads(threads_before);
 
   const auto box = search.periodic_box();
   const PairSet expected = brute_force(c, radius, lx, ly, box);
   const PairSet found = searched_pairs(c, search);
   INFO("n = " << n << " layout " << int(layout) << " periodic " << periodic.first << periodic.second << " narrow "
-              << narrow << " pairs " << expected.size());
+              << narrow << " threads " << threads << " pairs " << expected.size());
   REQUIRE(found.size() == expected.size());
   REQUIRE(found == expected);
   REQUIRE(search.pairs() == int64_t(found.size()));
+  {  // the smallest pair distance (for the time step), over the pairs just checked, in full
+    const auto view = search.blocks();
+    const auto x = c.store[c.f.x];
+    const auto y = c.store[c.f.y];
+    double min_distance = std::numeric_limits<double>::infinity();
+    for (int32_t b = 0; b < view.n_blocks(); ++b)
+      for (int64_t k = 0; k < view.rows(b); ++k)
+        for (int32_t l = 0; l < kernels::block_lanes; ++l) {
+          const int32_t i = b * kernels::block_lanes + l, j = view.row(b, k)[l];
+          if (i >= n || i == j) continue;
+          double dx = x[i] - x[j], dy = y[i] - y[j];
+          box.minimum_image(dx, dy);
+          min_distance = std::min(min_distance, std::sqrt(dx * dx + dy * dy));
+        }
+    REQUIRE(search.min_pair_distance() == min_distance);
+  }
 
   // The geometry the kernels see: r_ij under the minimum image equals the brute-force one.
   const auto view = search.blocks();
