@@ -214,35 +214,22 @@ TEST_CASE("neighbour search returns exactly the brute-force pairs", "[foundation
   REQUIRE(found.size() == expected.size());
   REQUIRE(found == expected);
   REQUIRE(search.pairs() == int64_t(found.size()));
-  {  // the smallest pair distance (for the time step), over the pairs just checked, in full
-    const auto view = search.blocks();
-    const auto x = c.store[c.f.x];
-    const auto y = c.store[c.f.y];
-    double min_distance = std::numeric_limits<double>::infinity();
-    for (int32_t b = 0; b < view.n_blocks(); ++b)
-      for (int64_t k = 0; k < view.rows(b); ++k)
-        for (int32_t l = 0; l < kernels::block_lanes; ++l) {
-          const int32_t i = b * kernels::block_lanes + l, j = view.row(b, k)[l];
-          if (i >= n || i == j) continue;
-          double dx = x[i] - x[j], dy = y[i] - y[j];
-          box.minimum_image(dx, dy);
-          min_distance = std::min(min_distance, std::sqrt(dx * dx + dy * dy));
-        }
-    REQUIRE(search.min_pair_distance() == min_distance);
-  }
-
-  // The geometry the kernels see: r_ij under the minimum image equals the brute-force one.
+  // The geometry the kernels see: r_ij under the minimum image equals the brute-force one (first
+  // 200 blocks), and the smallest pair distance (for the time step) is the minimum over all pairs.
   const auto view = search.blocks();
   const auto x = c.store[c.f.x];
   const auto y = c.store[c.f.y];
   double worst = 0.0;
-  for (int32_t b = 0; b < std::min(view.n_blocks(), 200); ++b)
+  double min_distance = std::numeric_limits<double>::infinity();
+  for (int32_t b = 0; b < view.n_blocks(); ++b)
     for (int64_t k = 0; k < view.rows(b); ++k)
       for (int32_t l = 0; l < kernels::block_lanes; ++l) {
         const int32_t i = b * kernels::block_lanes + l, j = view.row(b, k)[l];
         if (i >= n || i == j) continue;
         double dx = x[i] - x[j], dy = y[i] - y[j];
         box.minimum_image(dx, dy);
+        min_distance = std::min(min_distance, std::sqrt(dx * dx + dy * dy));
+        if (b >= 200) continue;
         // Independent: the smallest of the nine images.
         double best = 1e300;
         for (int sx = -1; sx <= 1; ++sx)
@@ -253,6 +240,7 @@ TEST_CASE("neighbour search returns exactly the brute-force pairs", "[foundation
         worst = std::max(worst, std::abs(std::hypot(dx, dy) - best) / best);
       }
   REQUIRE(worst <= 1e-14);
+  REQUIRE(search.min_pair_distance() == min_distance);
 }
 
 TEST_CASE("neighbour search refuses a periodic box narrower than two radii", "[foundation][neighbours]") {
