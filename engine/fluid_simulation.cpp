@@ -640,30 +640,25 @@ void FluidSimulation::check_state() const {
   const auto x = store_[f_.x], y = store_[f_.y], vx = store_[f_.vx], vy = store_[f_.vy], rho = store_[f_.rho];
   const auto id = store_[f_.id];
   const double bound = params_.max_density_ratio;
-  const auto bad = [&](int32_t i) {
-    const bool finite = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(vx[i]) && std::isfinite(vy[i]) &&
-                        std::isfinite(rho[i]);
-    return !finite || !(std::abs(rho[i] / params_.rho0 - 1.0) <= bound);
+  const auto finite = [&](int32_t i) {
+    return std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(vx[i]) && std::isfinite(vy[i]) &&
+           std::isfinite(rho[i]);
   };
+  const auto ratio = [&](int32_t i) { return std::abs(rho[i] / params_.rho0 - 1.0); };
   // The first bad particle (the lowest index, on any thread count) is the one reported.
   int32_t first_bad = n;
 #pragma omp parallel for schedule(static) reduction(min : first_bad) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
-    if (bad(i)) first_bad = std::min(first_bad, i);
+    if (!finite(i) || ratio(i) > bound) first_bad = std::min(first_bad, i);
   }
-  for (int32_t i = first_bad; i < n; ++i) {
-    const bool finite = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(vx[i]) && std::isfinite(vy[i]) &&
-                        std::isfinite(rho[i]);
-    const double ratio = rho[i] / params_.rho0 - 1.0;
-    if (!finite || std::abs(ratio) > bound) {
-      std::ostringstream msg;
-      msg << "blow-up at step " << steps_ << ", t = " << time_ << " s: particle id " << id[i] << " ("
-          << (is_fluid(kind[i]) ? "fluid" : "boundary") << ") at (" << x[i] << ", " << y[i] << ") m has v = (" << vx[i]
-          << ", " << vy[i] << ") m/s, rho = " << rho[i] << " kg/m^3";
-      if (finite) msg << " (|rho/rho0 - 1| = " << std::abs(ratio) << " > " << bound << ")";
-      throw BlowUpError(msg.str());
-    }
-  }
+  if (first_bad == n) return;
+  const int32_t i = first_bad;
+  std::ostringstream msg;
+  msg << "blow-up at step " << steps_ << ", t = " << time_ << " s: particle id " << id[i] << " ("
+      << (is_fluid(kind[i]) ? "fluid" : "boundary") << ") at (" << x[i] << ", " << y[i] << ") m has v = (" << vx[i]
+      << ", " << vy[i] << ") m/s, rho = " << rho[i] << " kg/m^3";
+  if (finite(i)) msg << " (|rho/rho0 - 1| = " << ratio(i) << " > " << bound << ")";
+  throw BlowUpError(msg.str());
 }
 
 void FluidSimulation::step() {
