@@ -5,7 +5,7 @@
 //   * the IB forces on the fluid and on the bodies cancel in every stage (1 and 3 sweeps);
 //   * a neutrally buoyant body in fluid at rest, g = 0, stays at rest;
 //   * a body held fixed in a uniform stream (periodic box): the no-slip error at the markers,
-//     1 and 3 sweeps;
+//     1 and 3 sweeps, and 1 sweep with markers 0.5 dx0 apart;
 //   * coarse regression runs of both scenario binaries with --method ib.
 // The three long physics runs (about 15, 20 and 30 s of CPU in Release) are tagged [long]: the
 // sanitizer build leaves them out (tests/CMakeLists.txt), where they would take about an hour;
@@ -425,6 +425,8 @@ TEST_CASE("ib: a neutrally buoyant body in fluid at rest, g = 0, stays at rest",
 struct StreamCase {
   double L = 0.01, dx = 2.5e-4, radius = 0.00125, U = 0.01, mu = 0.01, c = 0.25;
   int sweeps = 1;
+  double retraction = 0;  // markers moved inward by this [dx]
+  double spacing = 1;     // marker spacing [dx]
 };
 struct StreamResult {
   double max_slip = 0, rms_slip = 0, mean_u = 0, drag = 0;
@@ -440,6 +442,8 @@ class Stream {
     p.beta = 0.02;
     p.body_method = BodyMethod::immersed_boundary;
     p.ib_sweeps = sc.sweeps;
+    p.ib_marker_retraction = sc.retraction * sc.dx;
+    p.ib_marker_spacing = sc.spacing * sc.dx;
     sim_ = std::make_unique<FluidSimulation>(p, SearchDomain{0, sc.L, 0, sc.L, true, true});
     sim_->add_body(std::make_shared<Circle>(sc.radius), 1000, BodyState{{0.5 * sc.L, 0.5 * sc.L}}, /*fixed=*/true);
     const auto n = std::lround(sc.L / sc.dx);
@@ -452,12 +456,12 @@ class Stream {
     const auto& st = sim_->store();
     const auto& f = sim_->fields();
     const kernels::WendlandQuintic w(sim_->support_radius());
-    const auto surface = Circle(sc_.radius).surface(sc_.dx);
+    const auto surface = Circle(sc_.radius).surface(sc_.spacing * sc_.dx);
     const double L = sc_.L;
     StreamResult res;
     double sum2 = 0;
-    for (const auto& q : surface.points) {
-      const Vec2 m = sim_->bodies()[0].to_world(q);
+    for (std::size_t k = 0; k < surface.points.size(); ++k) {
+      const Vec2 m = sim_->bodies()[0].to_world(surface.points[k] - sc_.retraction * sc_.dx * surface.normals[k]);
       double s = 0, sx = 0, sy = 0;
       for (int32_t j = 0; j < st.size(); ++j) {
         const auto i = std::size_t(j);
@@ -508,30 +512,70 @@ TEST_CASE("ib-explore: fixed body in a stream, slip against time", "[.ib-explore
   }
 }
 
-// The stream case: L = 16 R (blockage 2R / L = 1/8), U = 0.01 m/s, Re = U 2R / nu = 2.5, Mach 0.04,
-// dx0 = 2.5e-4 m (5 spacings per radius). "Developed": t = 0.3 s is about 2 R^2 / nu (the viscous
-// time of the body scale) and 2.4 R / U; the mean stream has then slowed to 0.85 U (the drag
-// takes momentum out of the periodic box; nothing drives it). Measured with [.ib-explore]: the
-// slip settles at about 1.4 % of U with 1 sweep from t = 0.3 s on (1.42 % at 0.5 s) and at
-// 0.35-0.45 % with 3 sweeps. So the paper's single sweep leaves about 1.5 % slip at this
-// resolution; the 1 % bound is met with 3 sweeps (multi-direct forcing), and 1 sweep is held to
-// its measured level with a margin.
-TEST_CASE("ib: a fixed body in a uniform stream: no-slip at the markers, 1 and 3 sweeps", "[ib][long]") {
-  Stopwatch clock;
-  StreamResult r[2];
-  for (int o = 0; o < 2; ++o) {
+// The slip against resolution and marker placement: IB_EXPLORE_DX (spacings per radius, default
+// 5), IB_EXPLORE_RETRACTION [dx] (default 0), IB_EXPLORE_SPACING (marker spacing [dx], default 1),
+// 1 and 3 sweeps, reported from t = 0.1 to 0.5 s.
+TEST_CASE("ib-explore: fixed body in a stream, slip against resolution", "[.ib-explore-dx]") {
+  const char* n = std::getenv("IB_EXPLORE_DX");
+  const char* r = std::getenv("IB_EXPLORE_RETRACTION");
+  const char* m = std::getenv("IB_EXPLORE_SPACING");
+  for (const int sweeps : {1, 3}) {
     StreamCase sc;
     sc.L = 0.02;
-    sc.sweeps = o ? 3 : 1;
+    sc.dx = sc.radius / (n ? std::atof(n) : 5.0);
+    sc.retraction = r ? std::atof(r) : 0.0;
+    sc.spacing = m ? std::atof(m) : 1.0;
+    sc.sweeps = sweeps;
+    Stream s(sc);
+    std::printf("[ib] explore: R / dx = %.3g, retraction %.3g dx, marker spacing %.3g dx\n", sc.radius / sc.dx,
+                sc.retraction, sc.spacing);
+    for (const double t : {0.1, 0.2, 0.3, 0.4, 0.5}) {
+      s.sim().run_until(t);
+      s.report("explore-dx");
+    }
+  }
+}
+
+// The stream case: L = 16 R (blockage 2R / L = 1/8), U = 0.01 m/s, Re = U 2R / nu = 2.5, Mach 0.04,
+// dx0 = 2.5e-4 m (5 spacings per radius), markers retracted by 0.75 dx0 (the scenarios' default).
+// "Developed": t = 0.3 s is about 2 R^2 / nu (the viscous time of the body scale) and 2.4 R / U;
+// the drag has then fallen to the quasi-steady level of a periodic array (Hasimoto's Stokes drag at
+// the mean speed, 7e-4 N/m, measured 9.4e-4 at 0.3 s and 6.5e-4 at 0.5 s); the mean stream
+// slows to 0.87 U by 0.3 s (nothing drives it). Measured with [.ib-explore-dx], max slip at
+// t = 0.3 / 0.4 / 0.5 s:
+//   1 sweep, markers dx0 apart:     1.29 / 1.26 / 1.41 % of U (R / dx0 = 10: 1.27 / 1.20 / 1.08 %);
+//   3 sweeps, markers dx0 apart:    0.35 / 0.39 / 0.46 %       (R / dx0 = 10: 0.30 % at 0.3 s);
+//   1 sweep, markers 0.5 dx0 apart: 0.25 / 0.35 / 0.41 %.
+// The single sweep leaves about 1.3 % at either resolution: one sweep changes the marker velocity by
+// M (V^d - V*) with M_lk = sum_j c_lj c_kj, whose row sums are well below 1 for markers dx0 apart,
+// and the acoustic response of the fluid undoes a fixed fraction of each correction, so the residual
+// does not shrink with dt. Denser markers (larger row sums) or more sweeps reach 1 %; both are
+// checked against it, and the paper's placement is held to its measured level with a margin.
+TEST_CASE("ib: a fixed body in a uniform stream: no-slip at the markers, 1 and 3 sweeps", "[ib][long]") {
+  Stopwatch clock;
+  struct Config {
+    int sweeps;
+    double spacing;
+  };
+  const Config configs[] = {{1, 1.0}, {3, 1.0}, {1, 0.5}};
+  StreamResult r[3];
+  for (int o = 0; o < 3; ++o) {
+    StreamCase sc;
+    sc.L = 0.02;
+    sc.sweeps = configs[o].sweeps;
+    sc.spacing = configs[o].spacing;
+    sc.retraction = 0.75;
     Stream s(sc);
     s.sim().run_until(0.3);
     r[o] = s.report("test");
   }
-  std::printf("[ib] fixed body in a stream: marker slip max %.2f %% of U with 1 sweep, %.2f %% with 3 sweeps; %.1f s\n",
-              100 * r[0].max_slip, 100 * r[1].max_slip, clock.seconds());
+  std::printf("[ib] fixed body in a stream, t = 0.3 s: marker slip max %.2f %% of U with 1 sweep, %.2f %% with 3 sweeps "
+              "(markers dx0 apart), %.2f %% with 1 sweep and markers 0.5 dx0 apart; %.1f s\n",
+              100 * r[0].max_slip, 100 * r[1].max_slip, 100 * r[2].max_slip, clock.seconds());
   std::fflush(stdout);
   CHECK(r[1].max_slip < 0.01);            // 3 sweeps: within 1 % of U
-  CHECK(r[0].max_slip < 0.02);            // 1 sweep (the paper): measured 1.47 %
+  CHECK(r[2].max_slip < 0.01);            // 1 sweep, denser markers: within 1 % of U
+  CHECK(r[0].max_slip < 0.02);            // 1 sweep, markers dx0 apart: measured 1.29 %
   CHECK(r[1].max_slip < 0.5 * r[0].max_slip);
 }
 
@@ -612,14 +656,15 @@ double at_time(const std::vector<BodyRecord>& rows, double t, Get get) {
   return get(rows.back());
 }
 
-// Bound from a measured convergence study (falling_cylinder --method ib, 1 sweep, t <= 0.1 s): the
-// IB body falls slower than the reference at every point, by 21.8, 21.1, 16.6 % at t = 0.012,
-// 0.022, 0.043 s with dx0 = 2.5e-4 m (R / dx0 = 5) and by 15.7, 15.6, 12.1, 13.2, 12.2, 11.5 %
-// at the six points to 0.1 s with dx0 = 1.67e-4 m: about first order in dx0, the signature of
-// the diffuse interface (the forcing spreads over the kernel support h = 2.6 dx0 on both sides of
-// the markers, so the body acts larger than R: moving the markers inward by 0.5 dx0,
-// --ib-retraction 0.5, gives 10.7, 10.1, 6.1 %; by 1 dx0, -1.9, -2.8, -7.6 %). The bound is the
-// coarse error with a margin: 25 %.
+// Bound from a measured study (falling_cylinder --method ib, 1 sweep, t <= 0.1 s). With the
+// markers on the surface (--ib-retraction 0, the paper's placement) the body falls slower than the
+// reference at every point, by 22, 21, 17 % at t = 0.012, 0.022, 0.043 s with dx0 = 2.5e-4 m and by
+// 12-16 % at dx0 = 1.67e-4 m: about first order in dx0, the signature of the diffuse interface (the
+// forcing spreads over the kernel support h = 2.6 dx0 on both sides of the markers, so the body acts
+// larger than R). Retracting the markers compensates it: 0.5 dx0 gives 6-11 % slow, 1 dx0 2-8 % fast,
+// 0.75 dx0 (the default) +4.3, +3.6, -0.9, +0.7, -0.2, -0.1 % at the six points to 0.1 s here, and
+// -2.1 % at 0.1 s at dx0 = 1e-4 m (README). The bound is the coarse error with a margin of 40 %
+// for round-off-level changes in the solver: 6 %.
 TEST_CASE("ib: falling cylinder, coarse, against Glowinski et al. 2001", "[ib][scenario][long]") {
   Stopwatch clock;
   const TempDir dir("fc_ib");
@@ -642,18 +687,19 @@ TEST_CASE("ib: falling cylinder, coarse, against Glowinski et al. 2001", "[ib][s
               "rad/s; %.1f s\n",
               last.t, worst, std::abs(last.x - 0.01), std::abs(last.omega), clock.seconds());
   std::fflush(stdout);
-  CHECK(worst < 0.25);
+  CHECK(worst < 0.06);
   CHECK(std::abs(last.x - 0.01) < 1e-6);  // the symmetric set-up keeps the body on the axis
 }
 
 // Bounds from the physics, checked at t = 0.75-1.0 s, after about 3 viscous times R^2 / nu = 0.31 s
 // of the body: a free neutrally buoyant cylinder in simple shear translates with the fluid at its
 // centre height and spins at half the shear rate (-1 rad/s here); its height follows Feng (2002),
-// whose first point is at 0.767 s. Measured (1 sweep, dx0 = 2.5e-4 m): vx 3.9 % above the local
-// fluid speed, omega = -0.87 rad/s (13 % below half the shear rate; the direct method gives -1.00 to
-// -1.06 at this resolution: the diffuse interface again), y/H 0.0027 below Feng at 0.767 s.
-// Bounds: vx within 10 % of the local fluid speed, omega within 20 % of -1 rad/s, y within
-// 0.005 H of Feng (the digitisation error of the reference, a few % of its 0.25 H axis).
+// whose first point is at 0.767 s. Measured (1 sweep, dx0 = 2.5e-4 m, markers retracted by
+// 0.75 dx0, the default): vx 2.1 % above the local fluid speed, omega = -0.915 rad/s (8.5 % below
+// half the shear rate; the direct method gives -1.00 to -1.06 at this resolution: the diffuse
+// interface), y/H 0.0010 below Feng at 0.767 s. (Markers on the surface: +3.9 %, -0.87 rad/s,
+// -0.0027 H.) Bounds: vx within 10 % of the local fluid speed, omega within 20 % of -1 rad/s, y
+// within 0.005 H of Feng (the digitisation error of the reference, a few % of its 0.25 H axis).
 TEST_CASE("ib: Couette migration, coarse, early spin and translation", "[ib][scenario][long]") {
   Stopwatch clock;
   const TempDir dir("couette_ib");

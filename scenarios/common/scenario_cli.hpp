@@ -33,7 +33,10 @@ struct CommonOptions {
   double debug_dt_factor = 1;     // debug: multiplies the eq. 29 time step
   int ib_sweeps = 1;                 // --method ib: forcing sweeps per stage (1 = the paper)
   double ib_marker_spacing = 1.0;    // --method ib: marker spacing [dx0]
-  double ib_marker_retraction = 0.0; // --method ib: markers moved inward by this [dx0] (0 = the paper)
+  // --method ib: markers moved inward by this [dx0]. 0 is the paper's placement (on the surface);
+  // the default 0.75 is what both benchmarks pass with (README, "Benchmarks at the paper's
+  // resolution": the diffuse forcing otherwise makes the body act larger than R).
+  double ib_marker_retraction = 0.75;
 
   [[nodiscard]] bool immersed_boundary() const { return method == "ib"; }
 };
@@ -70,7 +73,8 @@ inline void add_common_options(CLI::App& app, CommonOptions& o, double t_end, do
   app.add_option("--ib-marker-spacing", o.ib_marker_spacing, "--method ib: marker spacing on the body surface [dx0]")
       ->capture_default_str();
   app.add_option("--ib-retraction", o.ib_marker_retraction,
-                 "--method ib: markers moved inward from the surface by this [dx0] (0 = on the surface, the paper)")
+                 "--method ib: markers moved inward from the surface by this [dx0] (0 = on the surface, the "
+                 "paper's placement; the default compensates the width of the diffuse interface)")
       ->capture_default_str();
   app.add_flag("--quiet", o.run.quiet, "no progress line on stderr");
   app.add_option("--debug-dt-factor", o.debug_dt_factor,
