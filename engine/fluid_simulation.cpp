@@ -258,8 +258,7 @@ kernels::PairContext FluidSimulation::pair_context() const {
 }
 
 void FluidSimulation::prepare_step() {
-  search_.sort(store_, f_.x, f_.y);
-  search_.build(store_, f_.x, f_.y);
+  search_.sort_and_build(store_, f_.x, f_.y);
   if (!ib_.empty()) {  // marker-fluid pairs at r^n, held through both stages (DESIGN 3.9)
     ib_.build(search_, store_[f_.x], store_[f_.y], store_[f_.kind], store_.size(), bodies_, kernel_);
   }

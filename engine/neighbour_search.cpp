@@ -168,16 +168,42 @@ void NeighbourSearch::sort(ParticleStore& store, FieldId<double> x, FieldId<doub
   store.permute(order_);
 }
 
+void NeighbourSearch::permute_binned(ParticleStore& store) {
+  const int32_t n = store.size();
+  store.permute(order_);
+  // The cell of new slot s is the cell of the particle that moved there. Binning the sorted
+  // particles again (by cell only, stable) would give these cells, the same cell_begin_ and the
+  // identity order: the sort already ordered them by cell.
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
+  for (int32_t s = 0; s < n; ++s) particle_bucket_[std::size_t(s)] = particle_cell_[std::size_t(order_[std::size_t(s)])];
+  particle_cell_.swap(particle_bucket_);
+  std::iota(order_.begin(), order_.begin() + n, 0);
+}
+
 void NeighbourSearch::build(const ParticleStore& store, FieldId<double> x, FieldId<double> y) {
   const int32_t n = store.size();
-  const auto xs = store[x];
-  const auto ys = store[y];
-  bin(xs, ys, n, false);
+  bin(store[x], store[y], n, false);
+  copy_slot_positions(store[x], store[y], n);
+  list_neighbours(store[x], store[y], n);
+}
+
+void NeighbourSearch::sort_and_build(ParticleStore& store, FieldId<double> x, FieldId<double> y) {
+  const int32_t n = store.size();
+  bin(store[x], store[y], n, true);
+  permute_binned(store);
+  copy_slot_positions(store[x], store[y], n);
+  list_neighbours(store[x], store[y], n);
+}
+
+void NeighbourSearch::copy_slot_positions(std::span<const double> xs, std::span<const double> ys, int32_t n) {
   // Positions in slot order, padded by one SIMD batch (the padding is NaN: its
   // distance test is false), so that list_neighbours reads each cell's candidates contiguously.
+  // order_ gets the same padding (-1, never read as an index: those lanes never hit).
   const std::size_t padded = (std::size_t(n) + simd_width - 1) / simd_width * simd_width + simd_width;
   slot_x_.resize(padded);
   slot_y_.resize(padded);
+  order_.resize(padded, -1);
+  std::fill(order_.begin() + n, order_.end(), -1);
 #pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t s = 0; s < n; ++s) {
     slot_x_[std::size_t(s)] = xs[std::size_t(order_[std::size_t(s)])];
@@ -185,7 +211,6 @@ void NeighbourSearch::build(const ParticleStore& store, FieldId<double> x, Field
   }
   std::fill(slot_x_.begin() + n, slot_x_.end(), std::numeric_limits<double>::quiet_NaN());
   std::fill(slot_y_.begin() + n, slot_y_.end(), std::numeric_limits<double>::quiet_NaN());
-  list_neighbours(xs, ys, n);
 }
 
 void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const double> y, int32_t n) {
@@ -213,52 +238,90 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
     mine.first_block = b0;
     mine.pairs = 0;
     mine.min_r2 = std::numeric_limits<double>::infinity();
-    for (auto& lane : mine.lane) lane.clear();
+    for (auto& lane : mine.lane) {
+      if (lane.size() < 64) lane.resize(64);
+    }
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    __m512d min_r2 = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+#endif
+    // Locals, so that the compiler need not reload them after each store into the lists.
+    const double* const sx = slot_x_.data();
+    const double* const sy = slot_y_.data();
+    const int32_t* const slot_particle = order_.data();
+    const int32_t* const cell_begin = cell_begin_.data();
+    const kernels::PeriodicBox box = box_;
     for (int32_t b = b0; b < b1; ++b) {
-      std::size_t rows = 0;
+      int32_t rows = 0;
       for (int32_t l = 0; l < lanes; ++l) {
         auto& list = mine.lane[std::size_t(l)];
-        list.clear();
+        int32_t count = 0;
         const int32_t i = b * lanes + l;
-        if (i >= n) continue;
-        const batch_d xi(x[i]), yi(y[i]);
-        for (int32_t c : adjacent_[std::size_t(particle_cell_[std::size_t(i)])]) {
-          if (c < 0) break;
-          const int32_t end = cell_begin_[std::size_t(c) + 1];
-          // A cell's candidates are contiguous slots of the slot-ordered copies: one SIMD distance
-          // test per simd_width candidates, then the hits in slot order (the order of the scalar
-          // scan this replaces, so the lists are unchanged).
-          for (int32_t s = cell_begin_[std::size_t(c)]; s < end; s += int32_t(simd_width)) {
-            batch_d dx = xi - batch_d::load_unaligned(slot_x_.data() + s);
-            batch_d dy = yi - batch_d::load_unaligned(slot_y_.data() + s);
-            box_.minimum_image(dx, dy);
-            const batch_d r2 = dx * dx + dy * dy;
-            uint32_t hits = lane_bits(r2 < batch_d(r2max));
-            if (end - s < int32_t(simd_width)) hits &= (1u << uint32_t(end - s)) - 1u;
-            if (hits == 0) continue;
-            alignas(simd_alignment) double r2_lane[simd_width];
-            r2.store_aligned(r2_lane);
-            for (; hits != 0; hits &= hits - 1) {
-              const int k = std::countr_zero(hits);
-              const int32_t j = order_[std::size_t(s + k)];
-              if (j == i) continue;
-              list.push_back(j);
-              mine.min_r2 = std::min(mine.min_r2, r2_lane[k]);
+        if (i < n) {
+          const batch_d xi(x[i]), yi(y[i]);
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+          const __m256i self = _mm256_set1_epi32(i);
+#endif
+          for (int32_t c : adjacent_[std::size_t(particle_cell_[std::size_t(i)])]) {
+            if (c < 0) break;
+            const int32_t end = cell_begin[c + 1];
+            // A cell's candidates are contiguous slots of the slot-ordered copies: one SIMD
+            // distance test per simd_width candidates, then the hits appended in slot order (the
+            // order of the scalar scan this replaces, so the lists are unchanged).
+            for (int32_t s = cell_begin[c]; s < end; s += int32_t(simd_width)) {
+              batch_d dx = xi - batch_d::load_unaligned(sx + s);
+              batch_d dy = yi - batch_d::load_unaligned(sy + s);
+              box.minimum_image(dx, dy);
+              const batch_d r2 = dx * dx + dy * dy;
+              // Lanes past the cell's end masked without a branch (a cell holds about 7 particles,
+              // so whether a batch is partial is unpredictable).
+              const int32_t left = end - s;
+              const uint32_t valid = left >= int32_t(simd_width) ? (1u << simd_width) - 1u : (1u << uint32_t(left)) - 1u;
+              uint32_t hits = lane_bits(r2 < batch_d(r2max)) & valid;
+              if (std::size_t(count) + simd_width > list.size()) list.resize(2 * list.size());
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+              // The hits' particle indices, i itself left out, appended by one compress and one
+              // store (no branch, also when nothing hits); the smallest distance over them by one
+              // masked min.
+              const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot_particle + s));
+              const __mmask8 m = static_cast<__mmask8>(hits) & _mm256_cmpneq_epi32_mask(j, self);
+              // Compressed in a register and stored whole (the lanes past the hits are
+              // overwritten by the next store or ignored): the masked compress-store to memory
+              // is microcoded and slow on AMD Zen 4.
+              _mm256_storeu_si256(reinterpret_cast<__m256i*>(list.data() + count), _mm256_maskz_compress_epi32(m, j));
+              count += std::popcount(static_cast<uint32_t>(m));
+              min_r2 = _mm512_mask_min_pd(min_r2, m, min_r2, r2);
+#else
+              alignas(simd_alignment) double r2_lane[simd_width];
+              r2.store_aligned(r2_lane);
+              for (; hits != 0; hits &= hits - 1) {
+                const int k = std::countr_zero(hits);
+                const int32_t j = slot_particle[s + k];
+                if (j == i) continue;
+                list[std::size_t(count++)] = j;
+                mine.min_r2 = std::min(mine.min_r2, r2_lane[k]);
+              }
+#endif
             }
           }
         }
-        rows = std::max(rows, list.size());
-        mine.pairs += int64_t(list.size());
+        mine.count[std::size_t(l)] = count;
+        rows = std::max(rows, count);
+        mine.pairs += count;
       }
-      block_rows_[std::size_t(b)] = int32_t(rows);
+      block_rows_[std::size_t(b)] = rows;
       const std::size_t base = mine.entries.size();
-      mine.entries.resize(base + rows * lanes);
+      mine.entries.resize(base + std::size_t(rows) * lanes);
       for (int32_t l = 0; l < lanes; ++l) {
-        const auto& list = mine.lane[std::size_t(l)];
+        const int32_t* list = mine.lane[std::size_t(l)].data();
+        const int32_t count = mine.count[std::size_t(l)];
         const int32_t self = b * lanes + l;  // padding: the self pair, masked by r = 0
-        for (std::size_t k = 0; k < rows; ++k) mine.entries[base + k * lanes + std::size_t(l)] = k < list.size() ? list[k] : self;
+        int32_t* column = mine.entries.data() + base + std::size_t(l);
+        for (int32_t k = 0; k < rows; ++k) column[std::size_t(k) * lanes] = k < count ? list[k] : self;
       }
     }
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    mine.min_r2 = _mm512_reduce_min_pd(min_r2);
+#endif
     // Block offsets once every thread's rows are known, then each thread copies its own share.
 #pragma omp barrier
 #pragma omp single

@@ -39,6 +39,9 @@ class NeighbourSearch {
   // then list neighbours. Positions in a periodic direction may lie outside the box: they are
   // binned by their wrapped coordinate.
   void build(const ParticleStore& store, FieldId<double> x, FieldId<double> y);
+  // sort() then build() in one: the same store order and the same blocks, without binning the
+  // particles a second time (the sort's cells, permuted with the particles, are the build's).
+  void sort_and_build(ParticleStore& store, FieldId<double> x, FieldId<double> y);
 
   [[nodiscard]] kernels::NeighbourBlocksView blocks() const;
   // After build(): appends to `out` every particle j with |p - r_j| < radius() (minimum image),
@@ -63,6 +66,10 @@ class NeighbourSearch {
   // Morton rank of the cell, and the Morton code of the 4 x 4 sub-cell within it.
   [[nodiscard]] std::pair<int32_t, int32_t> cell_of(double x, double y) const;
   void bin(std::span<const double> x, std::span<const double> y, int32_t n, bool order_within_cells);
+  // Reorders by the bins of the last bin(order_within_cells = true) and leaves the bins as they
+  // would be after binning the reordered particles again (order_ the identity).
+  void permute_binned(ParticleStore& store);
+  void copy_slot_positions(std::span<const double> x, std::span<const double> y, int32_t n);
   void list_neighbours(std::span<const double> x, std::span<const double> y, int32_t n);
 
   SearchDomain domain_;
@@ -80,7 +87,10 @@ class NeighbourSearch {
   aligned_vector<double> slot_x_, slot_y_;                // positions by slot, NaN-padded (list_neighbours)
   std::vector<int32_t> block_rows_;                       // per block
   struct ThreadLists {                                    // one thread's share of a build
+    // One block's lists: lane l's neighbours are lane[l][0, count[l]); each buffer keeps at
+    // least simd_width spare entries, so a whole batch of hits can be stored at once.
     std::array<std::vector<int32_t>, kernels::block_lanes> lane;
+    std::array<int32_t, kernels::block_lanes> count{};
     std::vector<int32_t> entries;
     int32_t first_block = 0;
     int64_t pairs = 0;

@@ -220,7 +220,7 @@ struct LaplacianPass {
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
     const auto p = detail::pair_geometry(g, a.xi, a.yi, j);
-    const T v = p.w * detail::inv_r2_masked(p.r2);
+    const T v = p.w * p.inv_r2;
     accumulate_laplacian(a.t, p, v, a.ui - j(u), a.gxi, a.gyi);
   }
   template <class T>
@@ -256,7 +256,7 @@ struct VectorLaplacianPass {
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
     const auto p = detail::pair_geometry(g, a.xi, a.yi, j);
-    const T v = p.w * detail::inv_r2_masked(p.r2);
+    const T v = p.w * p.inv_r2;
     accumulate_laplacian(a.tx, p, v, a.uxi - j(ux), a.gxx, a.gxy);
     accumulate_laplacian(a.ty, p, v, a.uyi - j(uy), a.gyx, a.gyy);
   }
@@ -291,7 +291,7 @@ struct PressureLaplacianPass {
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
     const auto q = detail::pair_geometry(g, a.xi, a.yi, j);
-    const T v = q.w * detail::inv_r2_masked(q.r2);
+    const T v = q.w * q.inv_r2;
     const T du = T(2.0) * (a.pi - j(p)) / (a.rhoi + j(rho));  // (P_i - P_j) / rhobar_ij
     accumulate_laplacian(a.t, q, v, du, a.gxi, a.gyi);
   }
@@ -337,7 +337,7 @@ struct SecondDerivativesPass {
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
     const auto q = detail::pair_geometry(g, a.xi, a.yi, j);
-    const T v = q.w * detail::inv_r2_masked(q.r2);
+    const T v = q.w * q.inv_r2;
     accumulate_laplacian(a.tvx, q, v, a.vxi - j(vx), a.gvxx, a.gvxy);
     accumulate_laplacian(a.tvy, q, v, a.vyi - j(vy), a.gvyx, a.gvyy);
     const T du = T(2.0) * (a.pi - j(p)) / (a.rhoi + j(rho));
@@ -380,7 +380,7 @@ struct PressureSecondDerivativesPass {
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
     const auto q = detail::pair_geometry(g, a.xi, a.yi, j);
-    const T v = q.w * detail::inv_r2_masked(q.r2);
+    const T v = q.w * q.inv_r2;
     const T gxj = j(gx), gyj = j(gy);
     const T du = T(2.0) * (a.pi - j(p)) / (a.rhoi + j(rho));  // (P_i - P_j) / rhobar_ij
     accumulate_laplacian(a.tp, q, v, du, a.gxi, a.gyi);

@@ -61,12 +61,13 @@ struct PeriodicBox {
   // is a library call; ties sit at half a period, never inside the support.
   template <class T>
   void minimum_image(T& dx, T& dy) const {
+    // A direction that is not periodic is skipped (a branch the same for every pair of a pass).
     if constexpr (std::is_same_v<T, double>) {
-      dx -= lx * std::rint(dx * inv_lx);
-      dy -= ly * std::rint(dy * inv_ly);
+      if (lx > 0) dx -= lx * std::rint(dx * inv_lx);
+      if (ly > 0) dy -= ly * std::rint(dy * inv_ly);
     } else {
-      dx = dx - T(lx) * xsimd::nearbyint(dx * T(inv_lx));
-      dy = dy - T(ly) * xsimd::nearbyint(dy * T(inv_ly));
+      if (lx > 0) dx = dx - T(lx) * xsimd::nearbyint(dx * T(inv_lx));
+      if (ly > 0) dy = dy - T(ly) * xsimd::nearbyint(dy * T(inv_ly));
     }
   }
 };

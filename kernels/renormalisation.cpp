@@ -44,7 +44,7 @@ struct RenormalisationPass {
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
     const auto p = detail::pair_geometry(g, a.xi, a.yi, j);
-    a.s.add(p, p.w * detail::inv_r2_masked(p.r2));
+    a.s.add(p, p.w * p.inv_r2);
   }
 
   template <class T>

@@ -193,10 +193,15 @@ struct Geometry {
       : x(c.x.data()), y(c.y.data()), volume(c.volume.data()), box(c.box), kernel(c.kernel) {}
 };
 
-// r_ij = r_i - r_j (minimum image), r^2, and omega_j F(r_ij).
+// r_ij = r_i - r_j (minimum image), r^2, r, 1 / r^2 (0 for the self/padding pairs, r = 0,
+// branch-free) and omega_j F(r_ij). A pass that does not use a member leaves its arithmetic to
+// dead-code elimination, since everything here is inlined. [measured] The exact vsqrtpd and
+// vdivpd are faster here than the AVX-512 estimates refined by Newton steps (vrsqrt14pd +
+// 2 steps, 1 / r^2 from its square: pressure second derivatives 10 % slower, bench_step,
+// side by side), so the pair passes use them.
 template <class T>
 struct Pair {
-  T dx, dy, r2, w;
+  T dx, dy, r2, r, inv_r2, w;
 };
 template <class T, class J>
 inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const J& j) {
@@ -207,13 +212,10 @@ inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const 
   p.dy = yi - j(g.y);
   g.box.minimum_image(p.dx, p.dy);
   p.r2 = p.dx * p.dx + p.dy * p.dy;
-  p.w = j(g.volume) * g.kernel.derivative_over_r(sqrt(p.r2));
+  p.r = sqrt(p.r2);
+  p.inv_r2 = select(p.r2 > T(0.0), T(1.0) / p.r2, T(0.0));
+  p.w = j(g.volume) * g.kernel.derivative_over_r(p.r);
   return p;
-}
-// 1 / r^2, 0 for the self/padding pairs (r = 0).
-template <class T>
-inline T inv_r2_masked(const T& r2) {
-  return select(r2 > T(0.0), T(1.0) / r2, T(0.0));
 }
 
 // The block pair loop. A pass provides

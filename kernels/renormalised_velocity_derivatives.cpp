@@ -42,7 +42,7 @@ struct RenormalisedVelocityDerivativesPass {
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
     const auto p = detail::pair_geometry(g, a.xi, a.yi, j);
-    const T v = p.w * detail::inv_r2_masked(p.r2);
+    const T v = p.w * p.inv_r2;
     a.s.add(p, v);
     const T dux = j(vx) - a.vxi, duy = j(vy) - a.vyi;  // u_j - u_i
     const T wdx = p.w * dux, wdy = p.w * duy;

@@ -127,10 +127,8 @@ struct FickianShiftingPass {
   }
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
-    using std::sqrt;
-    using xsimd::sqrt;
     const auto p = detail::pair_geometry(g, a.xi, a.yi, j);  // p.w = omega_j F(r)
-    const T w_ratio = g.kernel.value(sqrt(p.r2)) * T(inv_w0);
+    const T w_ratio = g.kernel.value(p.r) * T(inv_w0);
     const T w_ratio2 = w_ratio * w_ratio;
     const T weight = p.w * (T(1.0) + T(anti_pairing) * w_ratio2 * w_ratio2);
     a.sx += weight * p.dx;  // grad_i W_ij = F(r) r_ij

@@ -202,9 +202,20 @@ TEST_CASE("neighbour search returns exactly the brute-force pairs", "[foundation
   const int threads_before = max_threads();
   set_threads(threads);
   NeighbourSearch search(domain, radius);
+  Cloud fused = c;  // the engine's sort_and_build on a copy: the same order and blocks as sort + build
   search.sort(c.store, c.f.x, c.f.y);
   search.build(c.store, c.f.x, c.f.y);
+  NeighbourSearch search_fused(domain, radius);
+  search_fused.sort_and_build(fused.store, fused.f.x, fused.f.y);
   set_threads(threads_before);
+  {
+    const auto a = search.blocks(), b = search_fused.blocks();
+    REQUIRE(std::equal(a.block_begin.begin(), a.block_begin.end(), b.block_begin.begin(), b.block_begin.end()));
+    REQUIRE(std::equal(a.neighbour.begin(), a.neighbour.end(), b.neighbour.begin(), b.neighbour.end()));
+    const auto xa = c.store[c.f.x], xb = fused.store[fused.f.x];
+    REQUIRE(std::equal(xa.begin(), xa.end(), xb.begin(), xb.end()));
+    REQUIRE(search_fused.min_pair_distance() == search.min_pair_distance());
+  }
 
   const auto box = search.periodic_box();
   const PairSet expected = brute_force(c, radius, lx, ly, box);
