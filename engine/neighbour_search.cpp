@@ -126,12 +126,10 @@ std::pair<int32_t, int32_t> NeighbourSearch::cell_of(double x, double y) const {
 }
 
 void NeighbourSearch::bin(std::span<const double> x, std::span<const double> y, int32_t n, bool order_within_cells) {
-  // Bucket = cell rank, refined (for sorting) by the Morton code of a 4 x 4 sub-cell inside the
-  // cell: the order within a cell then follows space too, while each cell stays one contiguous
-  // range because the cell rank is the bucket's leading part.
-  const int32_t sub = order_within_cells ? sub_cells_per_cell : 1;
+  // Order: by cell rank, then (for sorting) by the Morton code of a 4 x 4 sub-cell inside the
+  // cell, then by index: the order within a cell then follows space too, while each cell stays
+  // one contiguous range.
   const std::size_t n_cells = cell_begin_.size() - 1;
-  bucket_begin_.assign(n_cells * std::size_t(sub) + 1, 0);
   particle_cell_.resize(std::size_t(n));
   particle_bucket_.resize(std::size_t(n));
   order_.resize(std::size_t(n));
@@ -148,18 +146,79 @@ void NeighbourSearch::bin(std::span<const double> x, std::span<const double> y, 
     }
     const auto [c, s] = cell_of(x[i], y[i]);
     particle_cell_[std::size_t(i)] = c;
-    particle_bucket_[std::size_t(i)] = c * sub + (order_within_cells ? s : 0);
+    particle_bucket_[std::size_t(i)] = s;  // the sub-cell code
   }
   if (first_bad < n) {
     const auto i = std::size_t(first_bad);
     throw std::runtime_error("neighbour search: particle " + std::to_string(first_bad) +
                              " has a non-finite position (" + num(x[i]) + ", " + num(y[i]) + ")");
   }
-  for (int32_t i = 0; i < n; ++i) ++bucket_begin_[std::size_t(particle_bucket_[std::size_t(i)]) + 1];
-  for (std::size_t k = 1; k < bucket_begin_.size(); ++k) bucket_begin_[k] += bucket_begin_[k - 1];
-  for (std::size_t c = 0; c <= n_cells; ++c) cell_begin_[c] = bucket_begin_[c * std::size_t(sub)];
-  // Stable counting sort: order_[slot] = particle.
-  for (int32_t i = 0; i < n; ++i) order_[std::size_t(bucket_begin_[std::size_t(particle_bucket_[std::size_t(i)])]++)] = i;
+  // Stable counting sort by cell, order_[slot] = particle, on the threads: thread t counts its
+  // contiguous range of particles into its own histogram; slot offsets run cell by cell and,
+  // within a cell, thread by thread, so every particle lands in the slot the serial sort would
+  // give it (the order does not depend on the thread count). Then, when sorting, each cell's
+  // few particles (about 7) by sub-cell code, stably (insertion sort), so that ties keep the
+  // index order.
+  const int threads = n >= min_particles_per_parallel_loop ? max_threads() : 1;
+  if (bucket_count_.size() < std::size_t(threads)) bucket_count_.resize(std::size_t(threads));
+  bucket_total_.assign(std::size_t(threads) + 1, 0);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+    const int t = 0, nt = 1;
+#endif
+    const int32_t chunk = (n + nt - 1) / nt;
+    const int32_t i0 = std::min(n, t * chunk), i1 = std::min(n, i0 + chunk);
+    auto& count = bucket_count_[std::size_t(t)];
+    count.assign(n_cells, 0);
+    for (int32_t i = i0; i < i1; ++i) ++count[std::size_t(particle_cell_[std::size_t(i)])];
+#pragma omp barrier
+    // Exclusive offsets: thread t takes cells [k0, k1); first the total of its range, then
+    // (after a scan over the threads' totals) the offsets of every (cell, thread) in it.
+    const std::size_t kchunk = (n_cells + std::size_t(nt) - 1) / std::size_t(nt);
+    const std::size_t k0 = std::min(n_cells, std::size_t(t) * kchunk), k1 = std::min(n_cells, k0 + kchunk);
+    int32_t total = 0;
+    for (int u = 0; u < nt; ++u)
+      for (std::size_t k = k0; k < k1; ++k) total += bucket_count_[std::size_t(u)][k];
+    bucket_total_[std::size_t(t) + 1] = total;
+#pragma omp barrier
+#pragma omp single
+    for (int u = 0; u < nt; ++u) bucket_total_[std::size_t(u) + 1] += bucket_total_[std::size_t(u)];
+    int32_t offset = bucket_total_[std::size_t(t)];
+    for (std::size_t k = k0; k < k1; ++k) {
+      cell_begin_[k] = offset;
+      for (int u = 0; u < nt; ++u) {
+        const int32_t c = bucket_count_[std::size_t(u)][k];
+        bucket_count_[std::size_t(u)][k] = offset;  // becomes thread u's next slot in cell k
+        offset += c;
+      }
+    }
+    if (t == nt - 1) cell_begin_[n_cells] = n;
+#pragma omp barrier
+    for (int32_t i = i0; i < i1; ++i) order_[std::size_t(count[std::size_t(particle_cell_[std::size_t(i)])]++)] = i;
+    if (order_within_cells) {
+#pragma omp barrier
+      for (std::size_t k = k0; k < k1; ++k) {
+        int32_t* slot = order_.data() + cell_begin_[k];
+        const int32_t m = cell_begin_[k + 1] - cell_begin_[k];
+        if (m > 32) {  // a crowded cell (clustered particles): O(m log m)
+          std::stable_sort(slot, slot + m, [&](int32_t p, int32_t q) {
+            return particle_bucket_[std::size_t(p)] < particle_bucket_[std::size_t(q)];
+          });
+          continue;
+        }
+        for (int32_t a = 1; a < m; ++a) {
+          const int32_t p = slot[a];
+          const int32_t key = particle_bucket_[std::size_t(p)];
+          int32_t b = a;
+          for (; b > 0 && particle_bucket_[std::size_t(slot[b - 1])] > key; --b) slot[b] = slot[b - 1];
+          slot[b] = p;
+        }
+      }
+    }
+  }
 }
 
 void NeighbourSearch::sort(ParticleStore& store, FieldId<double> x, FieldId<double> y) {

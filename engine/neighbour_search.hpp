@@ -80,8 +80,9 @@ class NeighbourSearch {
   std::vector<int32_t> rank_of_cell_;                     // row-major cell -> Morton rank
   std::vector<std::array<int32_t, 9>> adjacent_;          // Morton rank -> distinct adjacent ranks (-1 = none)
   std::vector<int32_t> particle_cell_;                    // per particle: Morton rank of its cell
-  std::vector<int32_t> particle_bucket_;                  // per particle: counting-sort bucket
-  std::vector<int32_t> bucket_begin_;                     // counting-sort offsets
+  std::vector<int32_t> particle_bucket_;                  // per particle: sub-cell code (scratch after a sort)
+  std::vector<std::vector<int32_t>> bucket_count_;        // per thread and cell: counts, then next slots
+  std::vector<int32_t> bucket_total_;                     // per thread: exclusive scan of range totals
   std::vector<int32_t> cell_begin_;                       // per cell rank, n_cells + 1
   std::vector<int32_t> order_;                            // sort permutation (old index per new slot)
   aligned_vector<double> slot_x_, slot_y_;                // positions by slot, NaN-padded (list_neighbours)
