@@ -257,6 +257,16 @@ kernels::PairContext FluidSimulation::pair_context() const {
                               store_[volume_]};
 }
 
+kernels::PairContext FluidSimulation::pair_context_with_records(std::span<const double> q) {
+  kernels::PairContext ctx = pair_context();
+  const std::size_t size = 4 * std::size_t(ctx.blocks.n_blocks()) * kernels::block_lanes;
+  if (pair_records_.size() < size) pair_records_.resize(size);  // only when the particle count grows
+  for_each_block_range(ctx.blocks.n_blocks(),
+                       [&](kernels::BlockRange r) { kernels::pack_pair_records(ctx, q, pair_records_, r); });
+  ctx.records = std::span<const double>(pair_records_.data(), size);
+  return ctx;
+}
+
 void FluidSimulation::prepare_step() {
   search_.sort_and_build(store_, f_.x, f_.y);
   if (!ib_.empty()) {  // marker-fluid pairs at r^n, held through both stages (DESIGN 3.9)
@@ -404,7 +414,7 @@ void FluidSimulation::pass_renormalised_velocity_derivatives() {
   // DESIGN 3.10 steps 2, 3 and the velocity part of 6 in one pair loop: B, Bh (eqs. 5, 7),
   // <grad V> (eq. 4) and <lap V> (eq. 6). <lap V> does not depend on the pressure and is needed
   // before it, by the boundary pressure (eq. 13).
-  const auto ctx = pair_context();
+  const auto ctx = pair_context_with_records(store_[f_.vx]);
   const kernels::RenormalisedVelocityDerivativesOut out{
       {{store_[bxx_], store_[bxy_], store_[byy_]}, {store_[bhxx_], store_[bhxy_], store_[bhyy_]}, store_[renorm_flags_]},
       {store_[dvx_dx_], store_[dvx_dy_], store_[dvy_dx_], store_[dvy_dy_]},
@@ -452,7 +462,7 @@ void FluidSimulation::pass_boundary_pressure() {
 }
 
 void FluidSimulation::pass_pressure_gradient() {
-  const auto ctx = pair_context();
+  const auto ctx = pair_context_with_records(store_[f_.p]);
   const kernels::SymTensorIn b{store_[bxx_], store_[bxy_], store_[byy_]};
   const kernels::PressureIn pr{store_[f_.p], store_[f_.rho]};
   const kernels::VectorOut g{store_[gx_], store_[gy_]};
@@ -461,7 +471,7 @@ void FluidSimulation::pass_pressure_gradient() {
 }
 
 void FluidSimulation::pass_pressure_second_derivatives() {
-  const auto ctx = pair_context();
+  const auto ctx = pair_context_with_records(store_[f_.p]);
   const kernels::SymTensorIn b{store_[bxx_], store_[bxy_], store_[byy_]};
   const kernels::SymTensorIn bh{store_[bhxx_], store_[bhxy_], store_[bhyy_]};
   const kernels::PressureIn pr{store_[f_.p], store_[f_.rho]};

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/aligned.hpp"
 #include "engine/immersed_boundary.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
@@ -182,6 +183,9 @@ class FluidSimulation {
   // Named numbers that identify the case (parameters, domain, walls, bodies) for checkpoints.
   [[nodiscard]] std::vector<std::pair<std::string, double>> describe_case() const;
   [[nodiscard]] kernels::PairContext pair_context() const;
+  // pair_context() with PairContext::records packed from q (the record field of the pass it is
+  // for: v_x or P), into pair_records_.
+  [[nodiscard]] kernels::PairContext pair_context_with_records(std::span<const double> q);
 
   FluidParameters params_;
   SearchDomain domain_;
@@ -206,6 +210,7 @@ class FluidSimulation {
   FieldId<double> bax_, bay_;                           // boundary particle acceleration
   FieldId<double> p_lagged_;                            // p before the boundary-pressure pass (eq. 13)
   FieldId<double> shift_x_, shift_y_;                   // eq. 30 displacement
+  aligned_vector<double> pair_records_;                 // (x, y, omega, q) per particle, see pair_context_with_records
 
   // Carried from one step to the next, like the state fields and the bodies: whatever is added
   // here must be saved and restored by save_state / load_state.

@@ -165,9 +165,10 @@ struct PressureGradientPass {
   }
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
-    const auto q = detail::pair_geometry(g, a.xi, a.yi, j);
+    T pj;  // the record field: P
+    const auto q = detail::pair_geometry(g, a.xi, a.yi, j, p, pj);
     // (P_j - P_i) / rhobar_ij = 2 (P_j - P_i) / (rho_i + rho_j)
-    const T wd = q.w * T(2.0) * (j(p) - a.pi) / (a.rhoi + j(rho));
+    const T wd = q.w * T(2.0) * (pj - a.pi) / (a.rhoi + j(rho));
     a.sx += wd * q.dx;
     a.sy += wd * q.dy;
   }
@@ -379,10 +380,11 @@ struct PressureSecondDerivativesPass {
   }
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
-    const auto q = detail::pair_geometry(g, a.xi, a.yi, j);
+    T pj;  // the record field: P
+    const auto q = detail::pair_geometry(g, a.xi, a.yi, j, p, pj);
     const T v = q.w * q.inv_r2;
     const T gxj = j(gx), gyj = j(gy);
-    const T du = T(2.0) * (a.pi - j(p)) / (a.rhoi + j(rho));  // (P_i - P_j) / rhobar_ij
+    const T du = T(2.0) * (a.pi - pj) / (a.rhoi + j(rho));  // (P_i - P_j) / rhobar_ij
     accumulate_laplacian(a.tp, q, v, du, a.gxi, a.gyi);
     accumulate_divergence(a.sg, q, gxj - a.gxi, gyj - a.gyi);
   }

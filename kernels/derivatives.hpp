@@ -46,6 +46,7 @@ struct PressureIn {
   ScalarIn p;    // pressure [Pa]
   ScalarIn rho;  // density [kg/m^3]
 };
+// Reads ctx.records if present, with q = P (pack_pair_records(ctx, pr.p, ...)).
 void pressure_gradient(const PairContext& ctx, SymTensorIn b, PressureIn pr, VectorOut g, BlockRange range,
                        LoopKind loop = LoopKind::simd);
 
@@ -60,7 +61,8 @@ void pressure_laplacian(const PairContext& ctx, SymTensorIn bh, PressureIn pr, V
 
 // eqs. 10 and 9 in one pair loop: <div grad P / rho>_i (with Bh) and <div G>_i (with B), the
 // pressure terms of the modified continuity equation (eq. 8). The engine's pipeline uses this
-// one: it needs <lap V> earlier (for the boundary pressure, eq. 13).
+// one: it needs <lap V> earlier (for the boundary pressure, eq. 13). Reads ctx.records if
+// present, with q = P.
 void pressure_second_derivatives(const PairContext& ctx, SymTensorIn b, SymTensorIn bh, PressureIn pr, VectorIn g,
                                  ScalarOut div_grad_p_over_rho, ScalarOut div_g, BlockRange range,
                                  LoopKind loop = LoopKind::simd);

@@ -77,7 +77,17 @@ struct PairContext {
   WendlandQuintic kernel;
   std::span<const double> x, y;    // positions [m], padded arrays
   std::span<const double> volume;  // omega_j = m_j / rho_j [m^2], computed by the caller
+  // Optional, for the passes that document a record field q (renormalised_velocity_derivatives:
+  // q = v_x; pressure_gradient, pressure_second_derivatives: q = P): the same x, y, omega and q
+  // packed as 4 doubles per particle (pack_pair_records), 32-byte aligned. A pass then reads a
+  // neighbour's four values with one load and a transpose instead of four gathers (measured:
+  // bench_step). Same values, same arithmetic: the results are the same bits either way.
+  std::span<const double> records{};
 };
+
+// records[4 i .. 4 i + 3] = (x_i, y_i, omega_i, q_i) for the padded particles of ctx's blocks in
+// `range` (records holds 4 entries per padded particle).
+void pack_pair_records(const PairContext& ctx, std::span<const double> q, std::span<double> records, BlockRange range);
 
 // Views of per-particle fields. T = double for outputs, const double for inputs; a mutable view
 // converts to the const one.
@@ -145,6 +155,14 @@ inline void store(double* p, const batch_d& v) { v.store_unaligned(p); }
 struct LaneIndex {
   int32_t j;
   double operator()(const double* base) const { return base[j]; }
+  // The four fields of j's pair record (PairContext::records).
+  void load_record(const double* records, double& a, double& b, double& c, double& d) const {
+    const double* r = records + 4 * std::size_t(j);
+    a = r[0];
+    b = r[1];
+    c = r[2];
+    d = r[3];
+  }
 };
 struct BatchIndex {
   const int32_t* row;  // simd_width consecutive int32 indices
@@ -152,6 +170,37 @@ struct BatchIndex {
   // AVX-512 development host (bench_step, whole step at 1.2e5 particles): xsimd 8.1's
   // batch::gather is an out-of-line element-by-element insert (12 % of a step in perf), and the
   // vgatherqpd instruction was slower still for most passes (kernels/simd.hpp).
+  // The four fields of the lanes' pair records (PairContext::records): with AVX-512, 8 aligned
+  // 32-byte loads and a 4 x 8 transpose (4 lane inserts, 4 unpacks, 4 two-source permutes)
+  // instead of 4 gathers of 8 scalar loads and 7 inserts each.
+  [[gnu::always_inline]] void load_record(const double* records, batch_d& a, batch_d& b, batch_d& c,
+                                          batch_d& d) const {
+#if defined(__AVX512F__)
+    const auto rec = [&](int l) { return _mm256_load_pd(records + 4 * std::size_t(row[l])); };
+    const __m512d z0 = _mm512_insertf64x4(_mm512_castpd256_pd512(rec(0)), rec(4), 1);  // a0 b0 c0 d0 a4 b4 c4 d4
+    const __m512d z1 = _mm512_insertf64x4(_mm512_castpd256_pd512(rec(1)), rec(5), 1);
+    const __m512d z2 = _mm512_insertf64x4(_mm512_castpd256_pd512(rec(2)), rec(6), 1);
+    const __m512d z3 = _mm512_insertf64x4(_mm512_castpd256_pd512(rec(3)), rec(7), 1);
+    const __m512d t0 = _mm512_unpacklo_pd(z0, z1);  // a0 a1 c0 c1 a4 a5 c4 c5
+    const __m512d t1 = _mm512_unpackhi_pd(z0, z1);  // b0 b1 d0 d1 b4 b5 d4 d5
+    const __m512d t2 = _mm512_unpacklo_pd(z2, z3);  // a2 a3 c2 c3 a6 a7 c6 c7
+    const __m512d t3 = _mm512_unpackhi_pd(z2, z3);  // b2 b3 d2 d3 b6 b7 d6 d7
+    const __m512i first = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);   // lanes 0 1 of each pair
+    const __m512i second = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    a = batch_d(_mm512_permutex2var_pd(t0, first, t2));
+    c = batch_d(_mm512_permutex2var_pd(t0, second, t2));
+    b = batch_d(_mm512_permutex2var_pd(t1, first, t3));
+    d = batch_d(_mm512_permutex2var_pd(t1, second, t3));
+#else
+    alignas(64) double v[4][simd_width];
+    for (std::size_t l = 0; l < simd_width; ++l)
+      for (std::size_t f = 0; f < 4; ++f) v[f][l] = records[4 * std::size_t(row[l]) + f];
+    a = batch_d::load_aligned(v[0]);
+    b = batch_d::load_aligned(v[1]);
+    c = batch_d::load_aligned(v[2]);
+    d = batch_d::load_aligned(v[3]);
+#endif
+  }
   [[gnu::always_inline]] batch_d operator()(const double* base) const {
 #if defined(__AVX512F__)
     {
@@ -187,10 +236,16 @@ struct Geometry {
   const double* x;
   const double* y;
   const double* volume;
+  const double* records;  // PairContext::records, or null
   PeriodicBox box;
   WendlandQuintic kernel;
   explicit Geometry(const PairContext& c)
-      : x(c.x.data()), y(c.y.data()), volume(c.volume.data()), box(c.box), kernel(c.kernel) {}
+      : x(c.x.data()),
+        y(c.y.data()),
+        volume(c.volume.data()),
+        records(c.records.empty() ? nullptr : c.records.data()),
+        box(c.box),
+        kernel(c.kernel) {}
 };
 
 // r_ij = r_i - r_j (minimum image), r^2, r, 1 / r^2 (0 for the self/padding pairs, r = 0,
@@ -203,19 +258,35 @@ template <class T>
 struct Pair {
   T dx, dy, r2, r, inv_r2, w;
 };
-template <class T, class J>
-inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const J& j) {
+template <class T>
+inline Pair<T> pair_from(const Geometry& g, const T& xi, const T& yi, const T& xj, const T& yj, const T& omega_j) {
   using std::sqrt;
   using xsimd::sqrt;
   Pair<T> p;
-  p.dx = xi - j(g.x);
-  p.dy = yi - j(g.y);
+  p.dx = xi - xj;
+  p.dy = yi - yj;
   g.box.minimum_image(p.dx, p.dy);
   p.r2 = p.dx * p.dx + p.dy * p.dy;
   p.r = sqrt(p.r2);
   p.inv_r2 = select(p.r2 > T(0.0), T(1.0) / p.r2, T(0.0));
-  p.w = j(g.volume) * g.kernel.derivative_over_r(p.r);
+  p.w = omega_j * g.kernel.derivative_over_r(p.r);
   return p;
+}
+template <class T, class J>
+inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const J& j) {
+  return pair_from(g, xi, yi, j(g.x), j(g.y), j(g.volume));
+}
+// The same and q_j, the pass's record field (PairContext::records): read from the records when
+// the context has them (a branch the same for every pair of a pass), else gathered from q.
+template <class T, class J>
+inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const J& j, const double* q, T& qj) {
+  if (g.records != nullptr) {
+    T xj, yj, omega_j;
+    j.load_record(g.records, xj, yj, omega_j, qj);
+    return pair_from(g, xi, yi, xj, yj, omega_j);
+  }
+  qj = j(q);
+  return pair_geometry(g, xi, yi, j);
 }
 
 // The block pair loop. A pass provides

@@ -41,10 +41,11 @@ struct RenormalisedVelocityDerivativesPass {
   }
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
-    const auto p = detail::pair_geometry(g, a.xi, a.yi, j);
+    T vxj;  // the record field: v_x
+    const auto p = detail::pair_geometry(g, a.xi, a.yi, j, vx, vxj);
     const T v = p.w * p.inv_r2;
     a.s.add(p, v);
-    const T dux = j(vx) - a.vxi, duy = j(vy) - a.vyi;  // u_j - u_i
+    const T dux = vxj - a.vxi, duy = j(vy) - a.vyi;  // u_j - u_i
     const T wdx = p.w * dux, wdy = p.w * duy;
     a.gxx += wdx * p.dx;
     a.gxy += wdx * p.dy;

@@ -20,6 +20,7 @@ struct RenormalisedVelocityDerivativesOut {
   VectorOut lap_v;           // <lap V>
 };
 
+// Reads ctx.records if present, with q = v.x (pack_pair_records(ctx, v.x, ...)).
 void renormalised_velocity_derivatives(const PairContext& ctx, VectorIn v,
                                        const RenormalisedVelocityDerivativesOut& out, BlockRange range,
                                        const RenormalisationParams& params = {}, LoopKind loop = LoopKind::simd);

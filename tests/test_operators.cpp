@@ -727,4 +727,43 @@ TEST_CASE("operators: SIMD and scalar loops agree on 1e5 particles", "[operators
   }
   WARN("SIMD vs scalar, " << n << " particles, " << c.search.pairs() << " pairs (max |d| / max |scalar|); worst "
                           << worst << msg.str());
+
+  // The passes that read PairContext::records (the engine packs them): the same values reach the
+  // same arithmetic, so both loops must give the same bits as without records.
+  const auto with_records = [&](std::span<const double> q, Field& records) {
+    records.assign(4 * std::size_t(ctx.blocks.n_blocks()) * kernels::block_lanes, 0.0);
+    pack_pair_records(ctx, q, records, all);
+    PairContext r = ctx;
+    r.records = records;
+    return r;
+  };
+  Field records_v, records_p;
+  const PairContext ctx_v = with_records(vx, records_v), ctx_p = with_records(p, records_p);
+  int differing = 0;
+  const auto same_bits = [&](const Field& a, const Field& b) {
+    for (int32_t i = 0; i < n; ++i) differing += a[std::size_t(i)] != b[std::size_t(i)];
+  };
+  for (int o = 0; o < 2; ++o) {
+    const LoopKind k = o ? LoopKind::simd : LoopKind::scalar;
+    Tensors ta(c), tb(c);
+    Field ga[4] = {c.field(), c.field(), c.field(), c.field()}, gb[4] = {c.field(), c.field(), c.field(), c.field()};
+    Field la[2] = {c.field(), c.field()}, lb[2] = {c.field(), c.field()};
+    renormalised_velocity_derivatives(ctx, {vx, vy}, {ta.out(), {ga[0], ga[1], ga[2], ga[3]}, {la[0], la[1]}}, all, {}, k);
+    renormalised_velocity_derivatives(ctx_v, {vx, vy}, {tb.out(), {gb[0], gb[1], gb[2], gb[3]}, {lb[0], lb[1]}}, all, {},
+                                      k);
+    for (const auto& [a, b] : {std::pair{&ta.bxx, &tb.bxx}, {&ta.bxy, &tb.bxy}, {&ta.byy, &tb.byy}, {&ta.bhxx, &tb.bhxx},
+                               {&ta.bhxy, &tb.bhxy}, {&ta.bhyy, &tb.bhyy}})
+      same_bits(*a, *b);
+    for (int q = 0; q < 4; ++q) same_bits(ga[q], gb[q]);
+    for (int q = 0; q < 2; ++q) same_bits(la[q], lb[q]);
+    Field pa[2] = {c.field(), c.field()}, pb[2] = {c.field(), c.field()};
+    pressure_gradient(ctx, ts.b(), {p, rho}, {pa[0], pa[1]}, all, k);
+    pressure_gradient(ctx_p, ts.b(), {p, rho}, {pb[0], pb[1]}, all, k);
+    for (int q = 0; q < 2; ++q) same_bits(pa[q], pb[q]);
+    Field sa[2] = {c.field(), c.field()}, sb[2] = {c.field(), c.field()};
+    pressure_second_derivatives(ctx, ts.b(), ts.bh(), {p, rho}, g, sa[0], sa[1], all, k);
+    pressure_second_derivatives(ctx_p, ts.b(), ts.bh(), {p, rho}, g, sb[0], sb[1], all, k);
+    for (int q = 0; q < 2; ++q) same_bits(sa[q], sb[q]);
+  }
+  CHECK(differing == 0);
 }
