@@ -257,7 +257,8 @@ kernels::PairContext FluidSimulation::pair_context() const {
                               store_[volume_]};
 }
 
-kernels::PairContext FluidSimulation::pair_context_with_records(std::span<const double> q) {
+template <class Q>
+kernels::PairContext FluidSimulation::pair_context_with_records(std::span<Q> q) {
   kernels::PairContext ctx = pair_context();
   const std::size_t size = 4 * std::size_t(ctx.blocks.n_blocks()) * kernels::block_lanes;
   if (pair_records_.size() < size) pair_records_.resize(size);  // only when the particle count grows
@@ -572,16 +573,17 @@ bool FluidSimulation::shifting_displacements(double vmax2) {
   // 0.03 dx0, far inside the support, and pairs beyond it are dropped by the r < h test.
   const auto kind = store_[f_.kind];
   const double dt = dt_;
-  const auto ctx = pair_context();
   const kernels::VectorOut dr{store_[shift_x_], store_[shift_y_]};
   const kernels::VectorIn normal{store_[f_.nx], store_[f_.ny]};
   if (params_.shifting == ShiftingLaw::xu_eq30) {
+    const auto ctx = pair_context();
     const kernels::ShiftingIn in{kind, normal, params_.beta * std::sqrt(vmax2) * dt, params_.dx0};
     for_each_block_range(ctx.blocks.n_blocks(),
                          [&](kernels::BlockRange r) { kernels::shifting_displacement(ctx, in, dr, r); });
   } else {
     // omega_j from the end-of-step density (the volumes pass of the corrector is one stage old).
     pass_volumes();
+    const auto ctx = pair_context_with_records(kind);
     const kernels::FickianShiftingIn in{kind, normal, params_.fickian_a * 0.5 * kernel_.h * std::sqrt(vmax2) * dt,
                                         kernel_.value(params_.dx0), 0.2, params_.dx0};
     for_each_block_range(ctx.blocks.n_blocks(),

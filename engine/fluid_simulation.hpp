@@ -184,8 +184,9 @@ class FluidSimulation {
   [[nodiscard]] std::vector<std::pair<std::string, double>> describe_case() const;
   [[nodiscard]] kernels::PairContext pair_context() const;
   // pair_context() with PairContext::records packed from q (the record field of the pass it is
-  // for: v_x or P), into pair_records_.
-  [[nodiscard]] kernels::PairContext pair_context_with_records(std::span<const double> q);
+  // for: v_x, P or the kind), into pair_records_.
+  template <class Q>
+  [[nodiscard]] kernels::PairContext pair_context_with_records(std::span<Q> q);
 
   FluidParameters params_;
   SearchDomain domain_;

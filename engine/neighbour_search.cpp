@@ -16,18 +16,8 @@ namespace ibsph {
 
 namespace {
 using kernels::batch_d;
+using kernels::lane_bits;
 using kernels::simd_width;
-
-// Bit l set when lane l of the comparison is true.
-uint32_t lane_bits(const kernels::batch_bool_d& m) {
-#if defined(__AVX512F__)
-  return static_cast<uint32_t>(static_cast<__mmask8>(m));
-#elif defined(__AVX__)
-  return static_cast<uint32_t>(_mm256_movemask_pd(m));
-#else
-  return static_cast<uint32_t>(_mm_movemask_pd(m));
-#endif
-}
 
 std::string num(double v) {
   char buf[64];

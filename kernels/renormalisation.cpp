@@ -70,15 +70,25 @@ void renormalisation(const PairContext& ctx, const RenormalisationOut& out, Bloc
   detail::run_blocks(pass, ctx.blocks, range, loop);
 }
 
-void pack_pair_records(const PairContext& ctx, std::span<const double> q, std::span<double> records, BlockRange range) {
+namespace {
+template <class Q>
+void pack_records(const PairContext& ctx, std::span<const Q> q, std::span<double> records, BlockRange range) {
   const int32_t begin = range.begin * block_lanes, end = range.end * block_lanes;
   for (int32_t i = begin; i < end; ++i) {
     double* r = records.data() + 4 * std::size_t(i);
     r[0] = ctx.x[std::size_t(i)];
     r[1] = ctx.y[std::size_t(i)];
     r[2] = ctx.volume[std::size_t(i)];
-    r[3] = q[std::size_t(i)];
+    r[3] = double(q[std::size_t(i)]);
   }
+}
+}  // namespace
+
+void pack_pair_records(const PairContext& ctx, std::span<const double> q, std::span<double> records, BlockRange range) {
+  pack_records(ctx, q, records, range);
+}
+void pack_pair_records(const PairContext& ctx, std::span<const uint8_t> q, std::span<double> records, BlockRange range) {
+  pack_records(ctx, q, records, range);
 }
 
 }  // namespace ibsph::kernels

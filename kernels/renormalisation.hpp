@@ -78,7 +78,8 @@ struct PairContext {
   std::span<const double> x, y;    // positions [m], padded arrays
   std::span<const double> volume;  // omega_j = m_j / rho_j [m^2], computed by the caller
   // Optional, for the passes that document a record field q (renormalised_velocity_derivatives:
-  // q = v_x; pressure_gradient, pressure_second_derivatives: q = P): the same x, y, omega and q
+  // q = v_x; pressure_gradient, pressure_second_derivatives: q = P; fickian_shifting_displacement:
+  // q = the particle kind): the same x, y, omega and q
   // packed as 4 doubles per particle (pack_pair_records), 32-byte aligned. A pass then reads a
   // neighbour's four values with one load and a transpose instead of four gathers (measured:
   // bench_step). Same values, same arithmetic: the results are the same bits either way.
@@ -88,6 +89,8 @@ struct PairContext {
 // records[4 i .. 4 i + 3] = (x_i, y_i, omega_i, q_i) for the padded particles of ctx's blocks in
 // `range` (records holds 4 entries per padded particle).
 void pack_pair_records(const PairContext& ctx, std::span<const double> q, std::span<double> records, BlockRange range);
+// The same with an integer field as q (the particle kind of the shifting pass), stored as a double.
+void pack_pair_records(const PairContext& ctx, std::span<const uint8_t> q, std::span<double> records, BlockRange range);
 
 // Views of per-particle fields. T = double for outputs, const double for inputs; a mutable view
 // converts to the const one.
@@ -278,15 +281,19 @@ inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const 
 }
 // The same and q_j, the pass's record field (PairContext::records): read from the records when
 // the context has them (a branch the same for every pair of a pass), else gathered from q.
-template <class T, class J>
-inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const J& j, const double* q, T& qj) {
+template <class T, class J, class GatherQ>
+inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const J& j, T& qj, GatherQ&& gather_q) {
   if (g.records != nullptr) {
     T xj, yj, omega_j;
     j.load_record(g.records, xj, yj, omega_j, qj);
     return pair_from(g, xi, yi, xj, yj, omega_j);
   }
-  qj = j(q);
+  qj = gather_q();
   return pair_geometry(g, xi, yi, j);
+}
+template <class T, class J>
+inline Pair<T> pair_geometry(const Geometry& g, const T& xi, const T& yi, const J& j, const double* q, T& qj) {
+  return pair_geometry(g, xi, yi, j, qj, [&] { return T(j(q)); });
 }
 
 // The block pair loop. A pass provides

@@ -125,9 +125,17 @@ struct FickianShiftingPass {
     a.nearest.fill(-1);
     return a;
   }
+  // The kinds of the lanes' j as doubles (the record field q when there are no records).
+  static double kind_of(const uint8_t* kind, const detail::LaneIndex& j) { return double(kind[j.j]); }
+  static batch_d kind_of(const uint8_t* kind, const detail::BatchIndex& j) {
+    alignas(64) double k[simd_width];
+    for (std::size_t l = 0; l < simd_width; ++l) k[l] = double(kind[j.row[l]]);
+    return batch_d::load_aligned(k);
+  }
   template <class T, class J>
   void pair(Acc<T>& a, const J& j) const {
-    const auto p = detail::pair_geometry(g, a.xi, a.yi, j);  // p.w = omega_j F(r)
+    T kind_j;  // the record field: the particle kind
+    const auto p = detail::pair_geometry(g, a.xi, a.yi, j, kind_j, [&] { return kind_of(kind, j); });  // p.w = omega_j F(r)
     const T w_ratio = g.kernel.value(p.r) * T(inv_w0);
     const T w_ratio2 = w_ratio * w_ratio;
     const T weight = p.w * (T(1.0) + T(anti_pairing) * w_ratio2 * w_ratio2);
@@ -136,8 +144,7 @@ struct FickianShiftingPass {
     // The nearest boundary neighbour within the support: most rows have none, so the lanes'
     // kinds are tested first and the distances looked at only when one is a boundary particle.
     constexpr std::size_t W = lanes_of<T>;
-    uint32_t boundary = 0;
-    for (std::size_t l = 0; l < W; ++l) boundary |= uint32_t(kind[lane_index(j, l)] != 0) << l;
+    uint32_t boundary = lane_bits(kind_j != T(0.0));
     if (boundary == 0) return;
     alignas(64) double r2[W];
     detail::store(r2, p.r2);

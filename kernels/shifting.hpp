@@ -42,6 +42,7 @@ struct FickianShiftingIn {
   double min_wall_distance = 0;   // wall-ward shifting stops this far from a boundary [m] (dx0)
 };
 // loop: SIMD (one lane per particle of a block) or the scalar reference loop over the same rows.
+// Reads ctx.records if present, with q = in.kind (pack_pair_records(ctx, in.kind, ...)).
 void fickian_shifting_displacement(const PairContext& ctx, const FickianShiftingIn& in, VectorOut dr,
                                    BlockRange range, LoopKind loop = LoopKind::simd);
 

@@ -38,4 +38,16 @@ inline batch_d gather(const double* base, const int32_t* index) {
   return gather(base, batch_i64::load_aligned(wide));
 }
 
+// Bit l set when lane l of the comparison is true.
+inline uint32_t lane_bits(const batch_bool_d& m) {
+#if defined(__AVX512F__)
+  return static_cast<uint32_t>(static_cast<__mmask8>(m));
+#elif defined(__AVX__)
+  return static_cast<uint32_t>(_mm256_movemask_pd(m));
+#else
+  return static_cast<uint32_t>(_mm_movemask_pd(m));
+#endif
+}
+inline uint32_t lane_bits(bool m) { return m ? 1u : 0u; }
+
 }  // namespace ibsph::kernels

@@ -76,10 +76,18 @@ struct Cloud {
     const ShiftingIn in{kind, {nx, ny}, coefficient, min_wall_distance};
     shifting_displacement(ctx(), in, {dr_x, dr_y}, all());
   }
-  void fickian(double diffusivity = 1.0, double min_wall_distance = dx, LoopKind loop = LoopKind::simd) {
+  void fickian(double diffusivity = 1.0, double min_wall_distance = dx, LoopKind loop = LoopKind::simd,
+               bool records = false) {
     const FickianShiftingIn in{kind, {nx, ny}, diffusivity, kernel.value(dx), 0.2, min_wall_distance};
-    fickian_shifting_displacement(ctx(), in, {dr_x, dr_y}, all(), loop);
+    PairContext c = ctx();
+    if (records) {  // the engine's way: x, y, omega and the kind packed per particle
+      record_buffer.assign(4 * std::size_t(all().end) * kernels::block_lanes, 0.0);
+      pack_pair_records(c, std::span<const uint8_t>(kind), record_buffer, all());
+      c.records = record_buffer;
+    }
+    fickian_shifting_displacement(c, in, {dr_x, dr_y}, all(), loop);
   }
+  Field record_buffer;
 };
 
 std::vector<std::array<double, 2>> lattice(int n_x, int n_y, double y0 = 0.5) {
@@ -195,5 +203,14 @@ TEST_CASE("shifting: the SIMD Fickian pass gives the scalar loop's displacements
   REQUIRE(worst <= 1e-12 * scale);
   for (int32_t i = 0; i < c.store.size(); ++i) {
     if (c.kind[i] != 0) REQUIRE((c.dr_x[i] == 0 && c.dr_y[i] == 0));
+  }
+  // With the pair records (PairContext::records, q = the kind), both loops: the same bits.
+  for (const LoopKind loop : {LoopKind::scalar, LoopKind::simd}) {
+    c.fickian(0.05, dx, loop);
+    const Field gx = c.dr_x, gy = c.dr_y;
+    c.fickian(0.05, dx, loop, true);
+    int differing = 0;
+    for (int32_t i = 0; i < c.store.size(); ++i) differing += c.dr_x[i] != gx[i] || c.dr_y[i] != gy[i];
+    REQUIRE(differing == 0);
   }
 }
