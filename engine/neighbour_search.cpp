@@ -283,7 +283,7 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
 #else
     ThreadLists& mine = per_thread_[0];
 #endif
-    mine.entries.clear();
+    mine.used = 0;
     mine.first_block = b0;
     mine.pairs = 0;
     mine.min_r2 = std::numeric_limits<double>::infinity();
@@ -358,8 +358,11 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
         mine.pairs += count;
       }
       block_rows_[std::size_t(b)] = rows;
-      const std::size_t base = mine.entries.size();
-      mine.entries.resize(base + std::size_t(rows) * lanes);
+      // The thread's buffer keeps its size from build to build and is written, never cleared
+      // (a value-initialising resize per block wrote every entry twice).
+      const std::size_t base = mine.used;
+      mine.used += std::size_t(rows) * lanes;
+      if (mine.entries.size() < mine.used) mine.entries.resize(std::max(mine.used, 2 * mine.entries.size()));
       for (int32_t l = 0; l < lanes; ++l) {
         const int32_t* list = mine.lane[std::size_t(l)].data();
         const int32_t count = mine.count[std::size_t(l)];
@@ -380,8 +383,9 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
         block_begin_[std::size_t(b) + 1] = block_begin_[std::size_t(b)] + int64_t(block_rows_[std::size_t(b)]) * lanes;
       neighbour_.resize(std::size_t(block_begin_.back()));
     }
-    if (!mine.entries.empty()) {
-      std::copy(mine.entries.begin(), mine.entries.end(), neighbour_.begin() + block_begin_[std::size_t(mine.first_block)]);
+    if (mine.used > 0) {
+      std::copy(mine.entries.begin(), mine.entries.begin() + std::ptrdiff_t(mine.used),
+                neighbour_.begin() + block_begin_[std::size_t(mine.first_block)]);
     }
   }
   pairs_ = 0;
@@ -391,7 +395,7 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
     min_r2 = std::min(min_r2, t.min_r2);
     t.pairs = 0;
     t.min_r2 = std::numeric_limits<double>::infinity();
-    t.entries.clear();
+    t.used = 0;
   }
   min_pair_distance_ = std::sqrt(min_r2);
 }

@@ -92,7 +92,8 @@ class NeighbourSearch {
     // least simd_width spare entries, so a whole batch of hits can be stored at once.
     std::array<std::vector<int32_t>, kernels::block_lanes> lane;
     std::array<int32_t, kernels::block_lanes> count{};
-    std::vector<int32_t> entries;
+    std::vector<int32_t> entries;  // [0, used): this build's blocks in the block layout
+    std::size_t used = 0;
     int32_t first_block = 0;
     int64_t pairs = 0;
     double min_r2 = std::numeric_limits<double>::infinity();  // a thread that lists nothing adds no pair
