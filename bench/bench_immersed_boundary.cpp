@@ -107,6 +107,11 @@ void BM_ib_whole_step(benchmark::State& state) {
   const double n = sim->store().size();
   state.SetItemsProcessed(int64_t(state.iterations() * n));  // particle-steps per second
   state.counters["particles"] = n;
+  // Block-layout entries (pairs plus the padding of each block's shorter lanes) and real pairs, per
+  // particle, at the end: the padding grows as the lattice the case starts from disorders.
+  state.counters["entries_per_particle"] = double(sim->search().entries()) / n;
+  state.counters["pairs_per_particle"] = double(sim->search().pairs()) / n;
+  state.counters["t_end"] = sim->time();
 }
 BENCHMARK(BM_ib_whole_step)
     ->ArgsProduct({{1, 2}, {1}, {1, 0}})

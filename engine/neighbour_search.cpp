@@ -154,21 +154,16 @@ void NeighbourSearch::bin(std::span<const double> x, std::span<const double> y, 
   bucket_total_.assign(std::size_t(threads) + 1, 0);
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
-#ifdef _OPENMP
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-#else
-    const int t = 0, nt = 1;
-#endif
-    const int32_t chunk = (n + nt - 1) / nt;
-    const int32_t i0 = std::min(n, t * chunk), i1 = std::min(n, i0 + chunk);
+    const int t = this_thread(), nt = region_threads();
+    const auto [i0, i1] = this_threads_share(n);
     auto& count = bucket_count_[std::size_t(t)];
     count.assign(n_cells, 0);
     for (int32_t i = i0; i < i1; ++i) ++count[std::size_t(particle_cell_[std::size_t(i)])];
 #pragma omp barrier
     // Exclusive offsets: thread t takes cells [k0, k1); first the total of its range, then
     // (after a scan over the threads' totals) the offsets of every (cell, thread) in it.
-    const std::size_t kchunk = (n_cells + std::size_t(nt) - 1) / std::size_t(nt);
-    const std::size_t k0 = std::min(n_cells, std::size_t(t) * kchunk), k1 = std::min(n_cells, k0 + kchunk);
+    const auto [cell0, cell1] = this_threads_share(int32_t(n_cells));
+    const auto k0 = std::size_t(cell0), k1 = std::size_t(cell1);
     int32_t total = 0;
     for (int u = 0; u < nt; ++u)
       for (std::size_t k = k0; k < k1; ++k) total += bucket_count_[std::size_t(u)][k];

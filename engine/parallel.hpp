@@ -20,17 +20,31 @@ namespace ibsph {
 // barrier, which made small cases (the channel tests) ten times slower with two threads.
 inline constexpr int32_t min_blocks_per_parallel_pass = 256;
 
-// Inside a parallel region: this thread's contiguous share of n_blocks (static split).
-inline kernels::BlockRange this_threads_blocks(int32_t n_blocks) {
+// Inside a parallel region: this thread's number and the region's thread count (0 and 1 outside).
+inline int this_thread() {
 #ifdef _OPENMP
-  const int32_t threads = omp_get_num_threads(), me = omp_get_thread_num();
+  return omp_get_thread_num();
 #else
-  const int32_t threads = 1, me = 0;
+  return 0;
 #endif
-  const int32_t chunk = (n_blocks + threads - 1) / threads;
-  const int32_t begin = std::min(n_blocks, me * chunk);
-  return {begin, std::min(n_blocks, begin + chunk)};
 }
+inline int region_threads() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
+// Inside a parallel region: this thread's contiguous share [begin, end) of n items (static split).
+inline kernels::BlockRange this_threads_share(int32_t n) {
+  const int32_t threads = region_threads(), me = this_thread();
+  const int32_t chunk = (n + threads - 1) / threads;
+  const int32_t begin = std::min(n, me * chunk);
+  return {begin, std::min(n, begin + chunk)};
+}
+// The same for neighbour blocks.
+inline kernels::BlockRange this_threads_blocks(int32_t n_blocks) { return this_threads_share(n_blocks); }
 
 template <class Fn>
 void for_each_block_range(int32_t n_blocks, Fn&& fn) {
