@@ -172,7 +172,9 @@ struct BatchIndex {
   // base[row[l]] for every lane, loaded inline by scalar loads and lane inserts. Measured on the
   // AVX-512 development host (bench_step, whole step at 1.2e5 particles): xsimd 8.1's
   // batch::gather is an out-of-line element-by-element insert (12 % of a step in perf), and the
-  // vgatherqpd instruction was slower still for most passes (kernels/simd.hpp).
+  // vgatherqpd instruction was slower still for most passes (kernels/simd.hpp); so is vgatherdpd
+  // straight from the 32-bit row (first pass 9.8 -> 12.8 ms, pressure gradient 4.3 -> 5.6 ms).
+  // Passes that read 4 fields of j use load_record instead (PairContext::records).
   // The four fields of the lanes' pair records (PairContext::records): with AVX-512, 8 aligned
   // 32-byte loads and a 4 x 8 transpose (4 lane inserts, 4 unpacks, 4 two-source permutes)
   // instead of 4 gathers of 8 scalar loads and 7 inserts each.
@@ -255,8 +257,8 @@ struct Geometry {
 // branch-free) and omega_j F(r_ij). A pass that does not use a member leaves its arithmetic to
 // dead-code elimination, since everything here is inlined. [measured] The exact vsqrtpd and
 // vdivpd are faster here than the AVX-512 estimates refined by Newton steps (vrsqrt14pd +
-// 2 steps, 1 / r^2 from its square: pressure second derivatives 10 % slower, bench_step,
-// side by side), so the pair passes use them.
+// 2 steps, 1 / r^2 from its square: first pass 13 %, pressure second derivatives 7 % slower,
+// scripts/ab_bench.sh), so the pair passes use them: they are bound by their loads.
 template <class T>
 struct Pair {
   T dx, dy, r2, r, inv_r2, w;
