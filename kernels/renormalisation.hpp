@@ -80,7 +80,7 @@ struct PairContext {
   // Optional, for the passes that document a record field q (renormalised_velocity_derivatives:
   // q = v_x; pressure_gradient, pressure_second_derivatives: q = P; fickian_shifting_displacement:
   // q = the particle kind): the same x, y, omega and q
-  // packed as 4 doubles per particle (pack_pair_records), 32-byte aligned. A pass then reads a
+  // packed as 4 doubles per particle (pack_pair_records; any alignment). A pass then reads a
   // neighbour's four values with one load and a transpose instead of four gathers (measured:
   // bench_step). Same values, same arithmetic: the results are the same bits either way.
   std::span<const double> records{};
@@ -175,13 +175,13 @@ struct BatchIndex {
   // vgatherqpd instruction was slower still for most passes (kernels/simd.hpp); so is vgatherdpd
   // straight from the 32-bit row (first pass 9.8 -> 12.8 ms, pressure gradient 4.3 -> 5.6 ms).
   // Passes that read 4 fields of j use load_record instead (PairContext::records).
-  // The four fields of the lanes' pair records (PairContext::records): with AVX-512, 8 aligned
+  // The four fields of the lanes' pair records (PairContext::records): with AVX-512, 8
   // 32-byte loads and a 4 x 8 transpose (4 lane inserts, 4 unpacks, 4 two-source permutes)
   // instead of 4 gathers of 8 scalar loads and 7 inserts each.
   [[gnu::always_inline]] void load_record(const double* records, batch_d& a, batch_d& b, batch_d& c,
                                           batch_d& d) const {
 #if defined(__AVX512F__)
-    const auto rec = [&](int l) { return _mm256_load_pd(records + 4 * std::size_t(row[l])); };
+    const auto rec = [&](int l) { return _mm256_loadu_pd(records + 4 * std::size_t(row[l])); };
     const __m512d z0 = _mm512_insertf64x4(_mm512_castpd256_pd512(rec(0)), rec(4), 1);  // a0 b0 c0 d0 a4 b4 c4 d4
     const __m512d z1 = _mm512_insertf64x4(_mm512_castpd256_pd512(rec(1)), rec(5), 1);
     const __m512d z2 = _mm512_insertf64x4(_mm512_castpd256_pd512(rec(2)), rec(6), 1);
