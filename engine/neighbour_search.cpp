@@ -207,9 +207,8 @@ void NeighbourSearch::bin(std::span<const double> x, std::span<const double> y, 
 }
 
 void NeighbourSearch::sort(ParticleStore& store, FieldId<double> x, FieldId<double> y) {
-  const int32_t n = store.size();
-  bin(store[x], store[y], n, true);
-  store.permute(order_);
+  bin(store[x], store[y], store.size(), true);
+  permute_binned(store);
 }
 
 void NeighbourSearch::permute_binned(ParticleStore& store) {
@@ -232,11 +231,9 @@ void NeighbourSearch::build(const ParticleStore& store, FieldId<double> x, Field
 }
 
 void NeighbourSearch::sort_and_build(ParticleStore& store, FieldId<double> x, FieldId<double> y) {
-  const int32_t n = store.size();
-  bin(store[x], store[y], n, true);
-  permute_binned(store);
-  copy_slot_positions(store[x], store[y], n);
-  list_neighbours(store[x], store[y], n);
+  sort(store, x, y);  // leaves the bins of the sorted particles
+  copy_slot_positions(store[x], store[y], store.size());
+  list_neighbours(store[x], store[y], store.size());
 }
 
 void NeighbourSearch::copy_slot_positions(std::span<const double> xs, std::span<const double> ys, int32_t n) {
