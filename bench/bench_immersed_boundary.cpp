@@ -98,25 +98,34 @@ void BM_ib_build(benchmark::State& state) {
 }
 BENCHMARK(BM_ib_build)->Unit(benchmark::kMicrosecond);
 
-// One whole step (sort, search, IB build, two stages, shifting); method 1 = ib, 0 = direct.
+// One whole step (neighbour lists, IB build, two stages, shifting); method 1 = ib, 0 = direct.
+// rebuild 0: the lists are rebuilt (with the Morton sort) as the motion requires, which from
+// the case's start at rest is rarely (builds_per_step says how often); rebuild 1: every step,
+// the cost of a step that rebuilds. A whole run's mix is in its run.json (neighbour_builds).
 void BM_ib_whole_step(benchmark::State& state) {
   set_threads(int(state.range(0)));
   auto sim = make_falling_cylinder(int(state.range(1)),
                                    state.range(2) ? BodyMethod::immersed_boundary : BodyMethod::direct);
-  for (auto _ : state) sim->step();
+  const bool rebuild_every_step = state.range(3) != 0;
+  const int64_t builds_before = sim->neighbour_builds();
+  for (auto _ : state) {
+    if (rebuild_every_step) sim->invalidate_neighbour_lists();
+    sim->step();
+  }
   const double n = sim->store().size();
   state.SetItemsProcessed(int64_t(state.iterations() * n));  // particle-steps per second
   state.counters["particles"] = n;
-  // Block-layout entries (pairs plus the padding of each block's shorter lanes) and real pairs, per
-  // particle, at the end: the padding grows as the lattice the case starts from disorders.
+  // Block-layout entries (pairs out to support + skin, plus the padding of each block's shorter
+  // lanes) and listed pairs, per particle, at the end.
   state.counters["entries_per_particle"] = double(sim->search().entries()) / n;
   state.counters["pairs_per_particle"] = double(sim->search().pairs()) / n;
+  state.counters["builds_per_step"] = double(sim->neighbour_builds() - builds_before) / double(state.iterations());
   state.counters["t_end"] = sim->time();
 }
 BENCHMARK(BM_ib_whole_step)
-    ->ArgsProduct({{1, 2}, {1}, {1, 0}})
-    ->Args({1, 3, 1})
-    ->ArgNames({"threads", "sweeps", "ib"})
+    ->ArgsProduct({{1, 2}, {1}, {1, 0}, {0, 1}})
+    ->Args({1, 3, 1, 0})
+    ->ArgNames({"threads", "sweeps", "ib", "rebuild"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

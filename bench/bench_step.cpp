@@ -108,8 +108,12 @@ void BM_whole_step(benchmark::State& state) {
   set_threads(int(state.range(1)));
   auto sim = make_box(int32_t(state.range(0)));
   sim->step();  // warm up: sizes every buffer
+  const int64_t builds_before = sim->neighbour_builds();
   for (auto _ : state) sim->step();
   const double n = sim->store().size();
+  // The vortex moves at up to 0.05 m/s = c / 20, the falling cylinder's Mach number: the lists
+  // are rebuilt about as often as in that case (builds per step, see README, Speed).
+  state.counters["builds_per_step"] = double(sim->neighbour_builds() - builds_before) / double(state.iterations());
   state.SetItemsProcessed(int64_t(state.iterations() * n));
   state.counters["particles"] = n;
   state.counters["pairs_per_particle"] = double(sim->search().pairs()) / n;
@@ -147,14 +151,24 @@ BENCHMARK(BM_pipeline_pass)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-void BM_prepare_step(benchmark::State& state) {  // Morton sort + neighbour blocks + dt
+// The start of a step: rebuild 1 = Morton sort + neighbour blocks + dt from the listing (a step
+// that rebuilds); rebuild 0 = the lists reused: the displacement test + dt from a pass over them.
+void BM_prepare_step(benchmark::State& state) {
   set_threads(int(state.range(0)));
+  const bool rebuild = state.range(1) != 0;
   auto sim = make_box(120000);
   sim->step();
-  for (auto _ : state) sim->prepare_step();
+  for (auto _ : state) {
+    if (rebuild) sim->invalidate_neighbour_lists();
+    sim->prepare_step();
+  }
   state.SetItemsProcessed(int64_t(state.iterations()) * sim->store().size());
 }
-BENCHMARK(BM_prepare_step)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_prepare_step)
+    ->ArgsProduct({{1, 2}, {1, 0}})
+    ->ArgNames({"threads", "rebuild"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include "engine/parallel.hpp"
 #include "kernels/boundary_pressure.hpp"
 #include "kernels/derivatives.hpp"
+#include "kernels/pair_distance.hpp"
 #include "kernels/renormalised_velocity_derivatives.hpp"
 #include "kernels/shifting.hpp"
 
@@ -55,6 +56,9 @@ const FluidParameters& validated(const FluidParameters& p) {
     throw std::invalid_argument("IB marker spacing must be non-negative (0 = dx0), got " + fmt(p.ib_marker_spacing) +
                                 " m");
   }
+  if (!(p.neighbour_skin_dx0 >= 0) || !std::isfinite(p.neighbour_skin_dx0)) {
+    throw std::invalid_argument("neighbour-list skin must be non-negative, got " + fmt(p.neighbour_skin_dx0) + " dx0");
+  }
   if (!(p.ib_marker_retraction >= 0) || !std::isfinite(p.ib_marker_retraction)) {
     throw std::invalid_argument("IB marker retraction must be non-negative, got " + fmt(p.ib_marker_retraction) + " m");
   }
@@ -71,11 +75,13 @@ FluidSimulation::FluidSimulation(const FluidParameters& params, const SearchDoma
       domain_(domain),
       kernel_(kernels::WendlandQuintic::for_spacing(params.dx0)),
       f_(CoreFields::register_in(store_)),
-      search_(domain, kernels::WendlandQuintic::for_spacing(params.dx0).h) {
+      search_(domain, kernels::WendlandQuintic::for_spacing(params.dx0).h + params_.neighbour_skin_dx0 * params.dx0) {
   ref_x_ = store_.add_real("body_frame_x");
   ref_y_ = store_.add_real("body_frame_y");
   ref_nx_ = store_.add_real("body_frame_nx");
   ref_ny_ = store_.add_real("body_frame_ny");
+  built_x_ = store_.add_real("neighbour_build_x");
+  built_y_ = store_.add_real("neighbour_build_y");
   const auto scratch = [&](const char* name, double fill = 0.0) {
     return store_.add_real(name, FieldRole::scratch, fill);
   };
@@ -269,16 +275,69 @@ kernels::PairContext FluidSimulation::pair_context_with_records(std::span<Q> q) 
 }
 
 void FluidSimulation::prepare_step() {
-  search_.sort_and_build(store_, f_.x, f_.y);
+  const bool built_here = refresh_neighbour_lists();
   if (!ib_.empty()) {  // marker-fluid pairs at r^n, held through both stages (DESIGN 3.9)
     ib_.build(search_, store_[f_.x], store_[f_.y], store_[f_.kind], store_.size(), bodies_, kernel_);
   }
   prepared_ = true;
-  compute_time_step();
+  compute_time_step(built_here);
 }
 
-void FluidSimulation::compute_time_step() {
-  double dmin = search_.min_pair_distance();
+double FluidSimulation::max_displacement_since_build() const {
+  const auto x = store_[f_.x], y = store_[f_.y], x0 = store_[built_x_], y0 = store_[built_y_];
+  const auto box = search_.periodic_box();
+  // Minimum image: a particle wrapped across a periodic side has not moved a period.
+  const double d2 = parallel_max(store_.size(), 0.0, [&](int32_t i) {
+    double dx = x[i] - x0[i], dy = y[i] - y0[i];
+    box.minimum_image(dx, dy);
+    return dx * dx + dy * dy;
+  });
+  return std::sqrt(d2);  // NaN if a position is NaN
+}
+
+bool FluidSimulation::refresh_neighbour_lists() {
+  // A pair inside the support now was closer than support + skin at the build if neither
+  // particle has moved more than half the skin since: the lists still hold every such pair.
+  const double half_skin = 0.5 * params_.neighbour_skin_dx0 * params_.dx0;
+  if (!force_rebuild_ && lists_ever_built_) {
+    if (!lists_current_) {  // after load_state: the lists of the stored build, in the stored order
+      search_.build(store_, built_x_, built_y_);
+      lists_current_ = true;
+    }
+    if (max_displacement_since_build() <= half_skin) return false;
+  }
+  search_.sort_and_build(store_, f_.x, f_.y);
+  const int32_t n = store_.size();
+  const auto x = store_[f_.x], y = store_[f_.y];
+  auto x0 = store_[built_x_], y0 = store_[built_y_];
+  std::copy(x.begin(), x.begin() + n, x0.begin());
+  std::copy(y.begin(), y.begin() + n, y0.begin());
+  lists_current_ = lists_ever_built_ = true;
+  force_rebuild_ = false;
+  ++neighbour_builds_;
+  return true;
+}
+
+void FluidSimulation::compute_time_step(bool lists_just_built) {
+  // eq. 29's dx_min: the smallest distance over the pairs inside the support. The listing
+  // measures it when it has just run at these positions (its pairs reach support + skin, so
+  // one beyond the support means there is none inside); otherwise a pass over the lists does.
+  double dmin = std::numeric_limits<double>::infinity();
+  if (lists_just_built) {
+    dmin = search_.min_pair_distance();
+    if (!(dmin < kernel_.h)) dmin = std::numeric_limits<double>::infinity();
+  } else {
+    const auto nb = search_.blocks();
+    const auto box = search_.periodic_box();
+    const auto x = store_[f_.x], y = store_[f_.y];
+    double r2 = std::numeric_limits<double>::infinity();
+    for_each_block_range(nb.n_blocks(), [&](kernels::BlockRange range) {
+      const double mine = kernels::min_pair_distance_squared(nb, box, x, y, kernel_.h, range);
+#pragma omp critical(ibsph_min_pair_distance)
+      r2 = std::min(r2, mine);  // exact: the same bits on any thread count
+    });
+    dmin = std::sqrt(r2);
+  }
   if (!std::isfinite(dmin)) dmin = params_.dx0;  // no pairs at all: a lone particle
   min_pair_distance_ = dmin;
   // V_max over every particle (fluid, walls, bodies); the same bits on any thread count.
@@ -564,13 +623,17 @@ void FluidSimulation::stage(int which) {
   stage_update(which);
 }
 
+bool FluidSimulation::shifting_enabled(double vmax2) const {
+  const bool shifting_on = params_.shifting == ShiftingLaw::xu_eq30 ? params_.beta > 0 : params_.fickian_a > 0;
+  return shifting_on && vmax2 > 0;
+}
+
 bool FluidSimulation::shifting_displacements(double vmax2) {
   // The shifting displacements dr of the fluid particles at r^{n+1} into shift_x_, shift_y_;
   // false when shifting is off (or nothing moves), and then dr is not computed.
-  const bool shifting_on = params_.shifting == ShiftingLaw::xu_eq30 ? params_.beta > 0 : params_.fickian_a > 0;
-  if (!shifting_on || !(vmax2 > 0)) return false;
-  // Shifting at r^{n+1}, with the neighbour blocks of r^n: the step moves particles by about
-  // 0.03 dx0, far inside the support, and pairs beyond it are dropped by the r < h test.
+  if (!shifting_enabled(vmax2)) return false;
+  // Shifting at r^{n+1}, over lists that cover these positions (advect_and_shift refreshes
+  // them first; pairs beyond the support are dropped by the r < h test or by W = 0).
   const auto kind = store_[f_.kind];
   const double dt = dt_;
   const kernels::VectorOut dr{store_[shift_x_], store_[shift_y_]};
@@ -594,25 +657,28 @@ bool FluidSimulation::shifting_displacements(double vmax2) {
 
 void FluidSimulation::advect_and_shift() {
   const int32_t n = store_.size();
-  const auto kind = store_[f_.kind];
-  auto x = store_[f_.x], y = store_[f_.y];
-  const auto vx = store_[f_.vx], vy = store_[f_.vy];
   const double dt = dt_;
   const auto box = search_.periodic_box();
-  const auto wrap = [&](int32_t i) {
-    if (box.lx > 0) x[i] -= box.lx * std::floor((x[i] - domain_.x_min) * box.inv_lx);
-    if (box.ly > 0) y[i] -= box.ly * std::floor((y[i] - domain_.y_min) * box.inv_ly);
-  };
+  double vmax2 = 0;
+  {
+    const auto kind = store_[f_.kind];
+    auto x = store_[f_.x], y = store_[f_.y];
+    const auto vx = store_[f_.vx], vy = store_[f_.vy];
 #pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
-  for (int32_t i = 0; i < n; ++i) {
-    if (!is_fluid(kind[i])) continue;
-    x[i] += dt * vx[i];  // eq. 28
-    y[i] += dt * vy[i];
+    for (int32_t i = 0; i < n; ++i) {
+      if (!is_fluid(kind[i])) continue;
+      x[i] += dt * vx[i];  // eq. 28
+      y[i] += dt * vy[i];
+    }
+    // V_max over fluid particles, the same bits on any thread count (NaN if a velocity is NaN).
+    vmax2 = parallel_max(n, 0.0, [&](int32_t i) { return is_fluid(kind[i]) ? vx[i] * vx[i] + vy[i] * vy[i] : 0.0; });
   }
-  // V_max over fluid particles, the same bits on any thread count (NaN if a velocity is NaN).
-  const double vmax2 =
-      parallel_max(n, 0.0, [&](int32_t i) { return is_fluid(kind[i]) ? vx[i] * vx[i] + vy[i] * vy[i] : 0.0; });
-  if (shifting_displacements(vmax2)) {
+  if (shifting_enabled(vmax2)) {
+    // The shifting sums run over the lists at the advected positions, so the lists must cover
+    // them: this may sort the particles and rebuild (the spans are taken after it).
+    refresh_neighbour_lists();
+    shifting_displacements(vmax2);
+    auto x = store_[f_.x], y = store_[f_.y];
     const auto sx = store_[shift_x_], sy = store_[shift_y_];
 #pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
     for (int32_t i = 0; i < n; ++i) {
@@ -627,6 +693,12 @@ void FluidSimulation::advect_and_shift() {
     if (box.lx > 0) b.state.position.x -= box.lx * std::floor((b.state.position.x - domain_.x_min) * box.inv_lx);
     if (box.ly > 0) b.state.position.y -= box.ly * std::floor((b.state.position.y - domain_.y_min) * box.inv_ly);
   }
+  const auto kind = store_[f_.kind];
+  auto x = store_[f_.x], y = store_[f_.y];
+  const auto wrap = [&](int32_t i) {
+    if (box.lx > 0) x[i] -= box.lx * std::floor((x[i] - domain_.x_min) * box.inv_lx);
+    if (box.ly > 0) y[i] -= box.ly * std::floor((y[i] - domain_.y_min) * box.inv_ly);
+  };
   const auto owner = store_[f_.owner];
   const auto rx = store_[ref_x_], ry = store_[ref_y_], rnx = store_[ref_nx_], rny = store_[ref_ny_];
   auto nx = store_[f_.nx], ny = store_[f_.ny];
@@ -714,7 +786,7 @@ FluidMonitor FluidSimulation::monitor() const {
 // A field added to FluidParameters, RigidBody or RenormalisationParams must be added to the
 // checkpoint too (to describe_case for a parameter, to put_body / get_body for body state); these
 // trip when the sizes change so that it is not forgotten.
-static_assert(sizeof(FluidParameters) == 184, "FluidParameters changed: update describe_case()");
+static_assert(sizeof(FluidParameters) == 192, "FluidParameters changed: update describe_case()");
 static_assert(sizeof(kernels::RenormalisationParams) == 24, "RenormalisationParams changed: update describe_case()");
 static_assert(sizeof(RigidBody) == 192, "RigidBody changed: update put_body() / get_body()");
 // (RigidBody: `fixed` is part of the case, compared through describe_case(), not carried state.)
@@ -735,6 +807,7 @@ std::vector<std::pair<std::string, double>> FluidSimulation::describe_case() con
       {"ib_sweeps", double(p.ib_sweeps)},
       {"ib_marker_spacing", p.ib_marker_spacing},
       {"ib_marker_retraction", p.ib_marker_retraction},
+      {"neighbour_skin_dx0", p.neighbour_skin_dx0},
       {"body_force.x", p.body_force.x},
       {"body_force.y", p.body_force.y},
       {"max_density_ratio", p.max_density_ratio},
@@ -833,6 +906,8 @@ void FluidSimulation::save_state(CheckpointWriter& out) const {
   out.put(min_pair_distance_);
   out.put(steps_);
   out.put(uint8_t(prepared_ ? 1 : 0));
+  out.put(uint8_t(lists_ever_built_ ? 1 : 0));
+  out.put(neighbour_builds_);
 }
 
 void FluidSimulation::load_state(CheckpointReader& in) {
@@ -886,6 +961,8 @@ void FluidSimulation::load_state(CheckpointReader& in) {
   const auto min_pair_distance = in.get<double>();
   const auto steps = in.get<int64_t>();
   const auto prepared = in.get<uint8_t>();
+  const auto lists_ever_built = in.get<uint8_t>();
+  const auto neighbour_builds = in.get<int64_t>();
   store_ = std::move(restored);
   bodies_ = std::move(bodies);
   time_ = time;
@@ -893,6 +970,10 @@ void FluidSimulation::load_state(CheckpointReader& in) {
   min_pair_distance_ = min_pair_distance;
   steps_ = steps;
   prepared_ = prepared != 0;
+  lists_ever_built_ = lists_ever_built != 0;
+  lists_current_ = false;  // the next step lists again from the restored build positions
+  force_rebuild_ = false;
+  neighbour_builds_ = neighbour_builds;
 }
 
 }  // namespace ibsph

@@ -68,6 +68,12 @@ struct FluidParameters {
   // surface, the paper). Beyond the paper: compensates the kernel-width thickening of the
   // diffuse interface (Breugem 2012 retracts by about 0.3 grid spacings).
   double ib_marker_retraction = 0;
+  // Skin of the neighbour lists, in units of dx0: pairs are listed out to the kernel support
+  // plus the skin, and the lists (with the Morton sort) are rebuilt only once some particle has
+  // moved half the skin since they were built, so that every pair inside the support is always
+  // listed (never stale). 0 rebuilds whenever anything moved. The default was measured on the
+  // falling-cylinder step (README, Speed).
+  double neighbour_skin_dx0 = 0.2;
 };
 
 struct WallMotion {
@@ -123,6 +129,8 @@ class FluidSimulation {
   void run_until(double t_end);         // steps until time() >= t_end (last step not shortened)
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] double last_dt() const { return dt_; }
+  // eq. 29's dx_min for the step prepared last: the smallest pair distance inside the support.
+  [[nodiscard]] double min_pair_distance() const { return min_pair_distance_; }
   [[nodiscard]] int64_t steps() const { return steps_; }
   [[nodiscard]] FluidMonitor monitor() const;
 
@@ -142,7 +150,13 @@ class FluidSimulation {
   // ---- the pipeline, pass by pass (for the bench suite) -------------------------------------
   // Names of the passes of one stage, in order (DESIGN 3.10).
   static std::vector<std::string_view> pipeline_passes();
-  void prepare_step();                  // sort, neighbour blocks, dt (start of a step)
+  // Start of a step: the neighbour lists (reused, or rebuilt with the Morton sort when a
+  // particle has moved half the skin since the last build), the IB pair lists, dt.
+  void prepare_step();
+  // The next prepare_step() sorts and rebuilds the lists whatever the motion (bench hook).
+  void invalidate_neighbour_lists() { force_rebuild_ = true; }
+  // Neighbour-list builds so far (each with a Morton sort), for the bench and the progress line.
+  [[nodiscard]] int64_t neighbour_builds() const { return neighbour_builds_; }
   // One pass of a stage on the current state, or "shifting_displacements" (dr only, not applied).
   void run_pass(std::string_view name);
 
@@ -177,8 +191,13 @@ class FluidSimulation {
   void direct_body_forces();
   void stage_update(int which);
   void advect_and_shift();
+  [[nodiscard]] bool shifting_enabled(double vmax2) const;
   bool shifting_displacements(double vmax2);
-  void compute_time_step();
+  void compute_time_step(bool lists_just_built);
+  // Rebuilds the neighbour lists (Morton sort included) unless they cover the current positions:
+  // no particle has moved more than half the skin since the last build. True if it rebuilt.
+  bool refresh_neighbour_lists();
+  [[nodiscard]] double max_displacement_since_build() const;
   void check_state() const;
   // Named numbers that identify the case (parameters, domain, walls, bodies) for checkpoints.
   [[nodiscard]] std::vector<std::pair<std::string, double>> describe_case() const;
@@ -198,6 +217,7 @@ class FluidSimulation {
   std::vector<RigidBody> bodies_;
   std::vector<ContactPlane> contact_planes_;
   FieldId<double> ref_x_, ref_y_, ref_nx_, ref_ny_;     // body particles: body-frame position and normal
+  FieldId<double> built_x_, built_y_;                   // positions at the last neighbour-list build
 
   // Scratch fields (recomputed inside a step).
   FieldId<double> volume_, bxx_, bxy_, byy_, bhxx_, bhxy_, bhyy_;
@@ -225,6 +245,14 @@ class FluidSimulation {
   double min_pair_distance_ = 0;
   int64_t steps_ = 0;
   bool prepared_ = false;
+  // lists_current_: search_ holds the lists of built_x_, built_y_ (false before the first build
+  // and after load_state, which restores built_x_, built_y_; the next step lists from them
+  // again, in the same order, so a resumed run continues bit-exactly). lists_ever_built_ (saved):
+  // built_x_, built_y_ hold a build.
+  bool lists_current_ = false;
+  bool lists_ever_built_ = false;
+  bool force_rebuild_ = false;
+  int64_t neighbour_builds_ = 0;
 };
 
 }  // namespace ibsph

@@ -95,7 +95,7 @@ void ImmersedBoundary::build(const NeighbourSearch& search, std::span<const doub
   row_fluid_.clear();
   for (std::size_t k = 0; k < nm; ++k) {
     candidates_.clear();
-    search.particles_near(mx_[k], my_[k], x, y, candidates_);
+    search.particles_near(mx_[k], my_[k], kernel.h, x, y, candidates_);  // the support, not the lists' skin
     for (const int32_t j : candidates_) {
       if (kind[std::size_t(j)] != static_cast<uint8_t>(ParticleKind::fluid)) continue;
       entries_.push_back(j);

@@ -1,3 +1,8 @@
+// GCC 12 false positive in its AVX-512 headers (GCC bug 105593), see kernels/renormalisation.cpp.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
 #include "engine/neighbour_search.hpp"
 
 #include <algorithm>
@@ -392,9 +397,13 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
   min_pair_distance_ = std::sqrt(min_r2);
 }
 
-void NeighbourSearch::particles_near(double px, double py, std::span<const double> x, std::span<const double> y,
-                                     std::vector<int32_t>& out) const {
-  const double r2max = radius_ * radius_;
+void NeighbourSearch::particles_near(double px, double py, double within, std::span<const double> x,
+                                     std::span<const double> y, std::vector<int32_t>& out) const {
+  if (!(within <= radius_)) {
+    throw std::invalid_argument("particles_near: distance " + num(within) + " m exceeds the search radius " +
+                                num(radius_) + " m");
+  }
+  const double r2max = within * within;
   for (int32_t c : adjacent_[std::size_t(cell_of(px, py).first)]) {
     if (c < 0) break;
     for (int32_t slot = cell_begin_[std::size_t(c)]; slot < cell_begin_[std::size_t(c) + 1]; ++slot) {

@@ -44,10 +44,12 @@ class NeighbourSearch {
   void sort_and_build(ParticleStore& store, FieldId<double> x, FieldId<double> y);
 
   [[nodiscard]] kernels::NeighbourBlocksView blocks() const;
-  // After build(): appends to `out` every particle j with |p - r_j| < radius() (minimum image),
+  // After build(): appends to `out` every particle j with |p - r_j| < `within` (minimum image),
   // in a fixed order (adjacent cells by rank, then by slot), for points that are not particles
-  // (the immersed-boundary markers). x, y are the positions build() was given.
-  void particles_near(double px, double py, std::span<const double> x, std::span<const double> y,
+  // (the immersed-boundary markers). x, y are the current positions; they may differ from the
+  // ones build() was given by up to (radius() - within) / 2 each (the lists' skin), and
+  // `within` must not exceed radius(): the cells then still hold every such particle.
+  void particles_near(double px, double py, double within, std::span<const double> x, std::span<const double> y,
                       std::vector<int32_t>& out) const;
   [[nodiscard]] kernels::PeriodicBox periodic_box() const { return box_; }
   [[nodiscard]] double radius() const { return radius_; }

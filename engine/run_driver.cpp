@@ -276,6 +276,7 @@ int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann
                      {"fluid_particles", sim.fluid_count()},
                      {"bodies", sim.bodies().size()},
                      {"steps", sim.steps()},
+                     {"neighbour_builds", sim.neighbour_builds()},
                      {"wall_seconds", wall_seconds_before}};
   if (settings.resume) {
     run["resumes"] = resumes;
@@ -362,6 +363,7 @@ int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann
         run["status"] = "interrupted";
         run["error"] = message;
         run["steps"] = sim.steps();
+        run["neighbour_builds"] = sim.neighbour_builds();
         run["t_end_reached"] = sim.time();
         run["wall_seconds"] = wall_seconds();
         write_run();
@@ -392,6 +394,7 @@ int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann
     status = exit_blow_up;
   }
   run["steps"] = sim.steps();
+  run["neighbour_builds"] = sim.neighbour_builds();
   run["t_end_reached"] = sim.time();
   run["wall_seconds"] = wall_seconds();
   write_run();

@@ -50,4 +50,19 @@ inline uint32_t lane_bits(const batch_bool_d& m) {
 }
 inline uint32_t lane_bits(bool m) { return m ? 1u : 0u; }
 
+// Lane l true when index[l] != first + l (simd_width consecutive int32 indices): which entries
+// of a neighbour-block row are not the lane's own index (the padding).
+inline batch_bool_d lanes_not_equal(const int32_t* index, int32_t first) {
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  static_assert(simd_width == 8);
+  const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(index));
+  const __m256i self = _mm256_add_epi32(_mm256_set1_epi32(first), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  return batch_bool_d(_mm256_cmpneq_epi32_mask(j, self));
+#else
+  alignas(64) double differ[simd_width];
+  for (std::size_t l = 0; l < simd_width; ++l) differ[l] = index[l] != first + int32_t(l) ? 1.0 : 0.0;
+  return batch_d::load_aligned(differ) != batch_d(0.0);
+#endif
+}
+
 }  // namespace ibsph::kernels

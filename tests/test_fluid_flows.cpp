@@ -9,16 +9,23 @@
 // Finer resolutions (N = 100, Taylor-Green 100 x 100) are behind the hidden tag [.flows-fine]:
 // they only feed the convergence note and are not part of the regular suite.
 //
-// Particles are re-sorted every step, so nothing here keeps an index across steps: the channel
-// errors are evaluated per particle from its own position, the other checks are totals or maxima.
+// Particles may be re-sorted at any step (whenever the neighbour lists are rebuilt), so nothing
+// here keeps an index across steps: the channel errors are evaluated per particle from its own
+// position, the other checks are totals or maxima.
+//
+// Also here: the neighbour lists with a skin (FluidParameters::neighbour_skin_dx0), checked
+// against brute force at every step of a Taylor-Green run.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <limits>
+#include <utility>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -363,6 +370,78 @@ TaylorGreenResult run_taylor_green(const TaylorGreenCase& tg) {
 }  // namespace
 
 // ---- the tests ----------------------------------------------------------------------------------
+
+TEST_CASE("flows: neighbour lists with a skin hold every pair inside the support at every step", "[flows]") {
+  // A 30 x 30 lattice in a doubly periodic box (shifting on) with a random velocity per particle
+  // (uniform in the disc of 1 m/s): neighbours start out moving independently, so pair distances
+  // change about as fast as the particles move (about 0.045 dx0 per step), the worst case for the
+  // reuse rule (a smooth flow such as a Taylor-Green vortex moves neighbours together and did not
+  // catch a rule three times too lax). The lists are reused while no particle has moved half the
+  // skin. At the start of every step the pairs inside the support from the lists must be exactly
+  // the brute-force pairs (minimum image), and the step's dx_min (eq. 29) the brute-force minimum.
+  const double skin = GENERATE(0.1, 0.2, 0.5);
+  constexpr int n = 30;
+  constexpr double length = 1, dx0 = length / n;
+  FluidParameters p;
+  p.dx0 = dx0;
+  p.rho0 = 1;
+  p.mu = 0.01;
+  p.c = 10;
+  p.beta = 0.05;
+  p.neighbour_skin_dx0 = skin;
+  const SearchDomain domain{0, length, 0, length, true, true};
+  FluidSimulation sim(p, domain);
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const double speed = std::sqrt(u01(rng)), angle = 2 * pi * u01(rng);
+      sim.add_fluid_particle({(i + 0.5) * dx0, (j + 0.5) * dx0}, {speed * std::cos(angle), speed * std::sin(angle)});
+    }
+  }
+  const double h = sim.support_radius();
+  const auto box = sim.search().periodic_box();
+  constexpr int steps = 150;
+  int64_t checked_pairs = 0;
+  for (int s = 0; s < steps; ++s) {
+    sim.prepare_step();  // step() prepares again at the same positions: the same lists
+    const auto x = sim.store()[sim.fields().x], y = sim.store()[sim.fields().y];
+    const auto r2_of = [&](int32_t i, int32_t j) {
+      double dx = x[i] - x[j], dy = y[i] - y[j];
+      box.minimum_image(dx, dy);
+      return dx * dx + dy * dy;
+    };
+    std::vector<std::pair<int32_t, int32_t>> expected, listed;
+    double min_r2 = std::numeric_limits<double>::infinity();
+    for (int32_t i = 0; i < n * n; ++i)
+      for (int32_t j = 0; j < n * n; ++j)
+        if (i != j && r2_of(i, j) < h * h) {
+          expected.emplace_back(i, j);
+          min_r2 = std::min(min_r2, r2_of(i, j));
+        }
+    const auto view = sim.search().blocks();
+    for (int32_t b = 0; b < view.n_blocks(); ++b)
+      for (int64_t r = 0; r < view.rows(b); ++r)
+        for (int32_t l = 0; l < kernels::block_lanes; ++l) {
+          const int32_t i = b * kernels::block_lanes + l, j = view.row(b, r)[l];
+          if (i < n * n && i != j && r2_of(i, j) < h * h) listed.emplace_back(i, j);
+        }
+    std::sort(listed.begin(), listed.end());
+    INFO("skin " << skin << " dx0, step " << s << ", builds so far " << sim.neighbour_builds());
+    REQUIRE(listed == expected);
+    // The listing's r^2 and the pass's may differ by FMA contraction: one rounding.
+    REQUIRE(sim.min_pair_distance() == Approx(std::sqrt(min_r2)).epsilon(1e-15));
+    checked_pairs += int64_t(expected.size());
+    sim.step();
+  }
+  std::printf("[flows] neighbour skin %.2f dx0: %lld builds in %d steps, %lld pairs checked against brute force\n",
+              skin, static_cast<long long>(sim.neighbour_builds()), steps, static_cast<long long>(checked_pairs));
+  std::fflush(stdout);
+  // The particles moved by more than the skin (so stale lists would have shown), and the lists
+  // were reused in between (so the skin did something).
+  REQUIRE(sim.neighbour_builds() > 2);
+  REQUIRE(sim.neighbour_builds() < steps);
+}
 
 TEST_CASE("flows: plane Poiseuille start-up matches the series solution, converging with resolution", "[flows]") {
   const ChannelRun coarse = run_poiseuille(25);

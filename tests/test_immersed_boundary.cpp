@@ -101,7 +101,7 @@ TEST_CASE("ib: kernel passes, SIMD = scalar = brute force", "[ib]") {
   int64_t brute_pairs = 0;
   for (int32_t k = 0; k < nm; ++k) {
     found.clear();
-    search.particles_near(mx[std::size_t(k)], my[std::size_t(k)], x, y, found);
+    search.particles_near(mx[std::size_t(k)], my[std::size_t(k)], h, x, y, found);
     entries.insert(entries.end(), found.begin(), found.end());
     begin.push_back(int32_t(entries.size()));
     for (int32_t j = 0; j < n; ++j) {

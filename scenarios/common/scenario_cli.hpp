@@ -37,6 +37,8 @@ struct CommonOptions {
   // the default 0.75 is what both benchmarks pass with (README, "Benchmarks at the paper's
   // resolution": the diffuse forcing otherwise makes the body act larger than R).
   double ib_marker_retraction = 0.75;
+  // Skin of the neighbour lists [dx0]: the engine's default (FluidParameters).
+  double neighbour_skin = FluidParameters{}.neighbour_skin_dx0;
 
   [[nodiscard]] bool immersed_boundary() const { return method == "ib"; }
 };
@@ -75,6 +77,11 @@ inline void add_common_options(CLI::App& app, CommonOptions& o, double t_end, do
   app.add_option("--ib-retraction", o.ib_marker_retraction,
                  "--method ib: markers moved inward from the surface by this [dx0] (0 = on the surface, the "
                  "paper's placement; the default compensates the width of the diffuse interface)")
+      ->capture_default_str();
+  app.add_option("--neighbour-skin", o.neighbour_skin,
+                 "skin of the neighbour lists [dx0]: lists reach the support plus this and are rebuilt (with "
+                 "the Morton sort) once a particle has moved half of it (0: whenever anything moved); "
+                 "speed only, the pairs inside the support are always all listed")
       ->capture_default_str();
   app.add_flag("--quiet", o.run.quiet, "no progress line on stderr");
   app.add_option("--debug-dt-factor", o.debug_dt_factor,
@@ -146,6 +153,7 @@ inline void validate_common(const CLI::App& app, CommonOptions& o) {
   if (o.ib_sweeps < 1) refuse("--ib-sweeps", o.ib_sweeps, "must be >= 1");
   require_positive("--ib-marker-spacing", o.ib_marker_spacing);
   require_non_negative("--ib-retraction", o.ib_marker_retraction);
+  require_non_negative("--neighbour-skin", o.neighbour_skin);
   require_positive("--t-end", o.run.t_end);
   require_non_negative("--output-interval", o.run.output_interval);
   require_non_negative("--snapshot-interval", o.run.snapshot_interval);
@@ -171,11 +179,13 @@ inline void apply_method(const CommonOptions& o, FluidParameters& p) {
   p.ib_sweeps = o.ib_sweeps;
   p.ib_marker_spacing = o.ib_marker_spacing * p.dx0;
   p.ib_marker_retraction = o.ib_marker_retraction * p.dx0;
+  p.neighbour_skin_dx0 = o.neighbour_skin;
 }
 
 // The method's entries of run.json's parameters.
 inline void record_method(const CommonOptions& o, const FluidParameters& p, nlohmann::json& parameters) {
   parameters["method"] = o.method;
+  parameters["neighbour_skin_dx0"] = p.neighbour_skin_dx0;
   if (o.immersed_boundary()) {
     parameters["ib_sweeps"] = p.ib_sweeps;
     parameters["ib_marker_spacing_m"] = p.ib_marker_spacing;

@@ -1,0 +1,45 @@
+// See pair_distance.hpp. GCC 12 false positive in its AVX-512 headers (GCC bug 105593), see
+// renormalisation.cpp.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
+#include "kernels/pair_distance.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "kernels/renormalisation.hpp"  // detail::BatchIndex (the inline lane loads)
+#include "kernels/simd.hpp"
+
+namespace ibsph::kernels {
+
+double min_pair_distance_squared(const NeighbourBlocksView& nb, const PeriodicBox& box, std::span<const double> x,
+                                 std::span<const double> y, double below, BlockRange range) {
+  const double limit = below * below;
+  batch_d smallest(std::numeric_limits<double>::infinity());
+  for (int32_t b = range.begin; b < range.end; ++b) {
+    const int64_t rows = nb.rows(b);
+    for (int lane0 = 0; lane0 < block_lanes; lane0 += int(simd_width)) {
+      const int32_t i0 = b * block_lanes + lane0;
+      const batch_d xi = batch_d::load_unaligned(x.data() + i0);
+      const batch_d yi = batch_d::load_unaligned(y.data() + i0);
+      for (int64_t k = 0; k < rows; ++k) {
+        const int32_t* row = nb.row(b, k) + lane0;
+        const detail::BatchIndex j{row};
+        batch_d dx = xi - j(x.data());
+        batch_d dy = yi - j(y.data());
+        box.minimum_image(dx, dy);
+        const batch_d r2 = dx * dx + dy * dy;
+        // A row is padded with the lane's own index; every other entry is a neighbour j != i.
+        const batch_bool_d listed = lanes_not_equal(row, i0);
+        smallest = xsimd::select(listed & (r2 < batch_d(limit)), xsimd::min(smallest, r2), smallest);
+      }
+    }
+  }
+  alignas(64) double lanes[simd_width];
+  smallest.store_aligned(lanes);
+  return *std::min_element(lanes, lanes + simd_width);
+}
+
+}  // namespace ibsph::kernels
