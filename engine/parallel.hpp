@@ -1,7 +1,7 @@
 #pragma once
-// The thin threading wrapper every pass runs under: OpenMP threads over contiguous chunks of
-// neighbour blocks with a static split, so a particle's sums are always done by one thread in
-// one order and results do not depend on the thread count.
+// The thin threading wrapper every pass runs under: OpenMP threads over chunks of neighbour
+// blocks, so a particle's sums are always done by one thread in one order and results do not
+// depend on the thread count (nor on which thread takes which chunk).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -46,12 +46,22 @@ inline kernels::BlockRange this_threads_share(int32_t n) {
 // The same for neighbour blocks.
 inline kernels::BlockRange this_threads_blocks(int32_t n_blocks) { return this_threads_share(n_blocks); }
 
+// The pair passes take their blocks in chunks of this many (256 particles), handed out
+// dynamically: a block's sums are done by one thread in one order whichever thread takes it, so
+// the results stay the same on any thread count, and a thread that the (shared, virtual) machine
+// stalls does not hold the others at the pass's closing barrier (with a static split of halves,
+// perf counted 14 % of a 2-thread step in libgomp's barrier spin).
+inline constexpr int32_t blocks_per_chunk = 32;
+
+// fn(range) over [0, n_blocks) in chunks of blocks_per_chunk, on the threads; fn must only
+// write what belongs to the range's particles.
 template <class Fn>
 void for_each_block_range(int32_t n_blocks, Fn&& fn) {
-#pragma omp parallel if (n_blocks >= min_blocks_per_parallel_pass)
-  {
-    const kernels::BlockRange range = this_threads_blocks(n_blocks);
-    if (range.begin < range.end) fn(range);
+  const int32_t chunks = (n_blocks + blocks_per_chunk - 1) / blocks_per_chunk;
+#pragma omp parallel for schedule(dynamic, 1) if (n_blocks >= min_blocks_per_parallel_pass)
+  for (int32_t c = 0; c < chunks; ++c) {
+    const int32_t begin = c * blocks_per_chunk;
+    fn(kernels::BlockRange{begin, std::min(n_blocks, begin + blocks_per_chunk)});
   }
 }
 
