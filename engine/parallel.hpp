@@ -46,19 +46,22 @@ inline kernels::BlockRange this_threads_share(int32_t n) {
 // The same for neighbour blocks.
 inline kernels::BlockRange this_threads_blocks(int32_t n_blocks) { return this_threads_share(n_blocks); }
 
-// The pair passes take their blocks in chunks of this many (256 particles), handed out
-// dynamically: a block's sums are done by one thread in one order whichever thread takes it, so
-// the results stay the same on any thread count, and a thread that the (shared, virtual) machine
-// stalls does not hold the others at the pass's closing barrier (with a static split of halves,
-// perf counted 14 % of a 2-thread step in libgomp's barrier spin).
+// The pair passes hand out their blocks in guided chunks (each a share of what is left, at least
+// blocks_per_chunk = 256 particles): a block's sums are done by one thread in one order whichever
+// thread takes it, so the results stay the same on any thread count, and a thread that the
+// (shared, virtual) machine stalls does not hold the other at the pass's closing barrier for
+// the whole of its static half. [measured, falling-cylinder step, 2 threads, 8 interleaved runs,
+// scripts/ab_bench.sh] guided: median 33.4 ms, static halves 34.2 ms, dynamic chunks of 32
+// blocks 42.2 ms (the threads then alternate along the Morton order and share every chunk's
+// neighbours between their caches).
 inline constexpr int32_t blocks_per_chunk = 32;
 
-// fn(range) over [0, n_blocks) in chunks of blocks_per_chunk, on the threads; fn must only
-// write what belongs to the range's particles.
+// fn(range) over [0, n_blocks) in guided chunks on the threads; fn must only write what belongs
+// to the range's particles.
 template <class Fn>
 void for_each_block_range(int32_t n_blocks, Fn&& fn) {
   const int32_t chunks = (n_blocks + blocks_per_chunk - 1) / blocks_per_chunk;
-#pragma omp parallel for schedule(dynamic, 1) if (n_blocks >= min_blocks_per_parallel_pass)
+#pragma omp parallel for schedule(guided, 1) if (n_blocks >= min_blocks_per_parallel_pass)
   for (int32_t c = 0; c < chunks; ++c) {
     const int32_t begin = c * blocks_per_chunk;
     fn(kernels::BlockRange{begin, std::min(n_blocks, begin + blocks_per_chunk)});
