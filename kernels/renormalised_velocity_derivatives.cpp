@@ -8,12 +8,12 @@
 
 #include "kernels/renormalisation_solve.hpp"
 
+#include <algorithm>
+
 namespace ibsph::kernels {
 
 namespace {
 
-using detail::load;
-using detail::store;
 
 struct RenormalisedVelocityDerivativesPass {
   detail::Geometry g;
@@ -25,43 +25,68 @@ struct RenormalisedVelocityDerivativesPass {
   double *lap_vx, *lap_vy;
   detail::TensorSolveParams solve;
 
+  // A particle's pair loop runs in two sweeps over each chunk of up to `chunk_rows` rows: the
+  // first computes the pair geometry and the 16 tensor sums and keeps, per row, what the
+  // velocity sums need (r_ij, omega F, omega F / r^2, u_j - u_i) in a buffer that stays in L1;
+  // the second adds the 10 velocity sums from it. Each sum still runs over the rows in order,
+  // with the same arithmetic, so the results are the bits of the one-sweep loop; but neither
+  // sweep needs more registers than AVX-512 has: the one-sweep loop kept 26 accumulators and 4
+  // i-values live and spilled (52 of its 183 instructions per row touched the stack).
+  static constexpr int chunk_rows = 32;
+
   template <class T>
-  struct Acc {
-    T xi, yi, vxi, vyi;
-    detail::TensorSums<T> s;
+  struct RowValues {  // what the second sweep reads of a row
+    T dx, dy, w, v, dux, duy;
+  };
+  template <class T>
+  struct VelocitySums {
     T gxx, gxy, gyx, gyy;     // s_cb = sum omega F x_b (u_c,j - u_c,i)
     T lxxx, lxxy, lxyy;       // L for V_x: sum omega F x_a x_b (u_i - u_j) / r^2, ab = xx, xy, yy
     T lyxx, lyxy, lyyy;       // L for V_y
   };
-  template <class T>
-  Acc<T> start(int32_t i) const {
+
+  // Lanes i0.. (T wide), over the rows index(0) .. index(rows - 1).
+  template <class T, class Index>
+  void particle(int32_t i0, int64_t rows, const Index& index) const {
+    const T xi = detail::load<T>(g.x + i0), yi = detail::load<T>(g.y + i0);
+    const T vxi = detail::load<T>(vx + i0), vyi = detail::load<T>(vy + i0);
+    auto s = detail::TensorSums<T>::zero();
     const T z(0.0);
-    return {load<T>(g.x + i), load<T>(g.y + i), load<T>(vx + i), load<T>(vy + i), detail::TensorSums<T>::zero(),
-            z, z, z, z, z, z, z, z, z, z};
+    VelocitySums<T> u{z, z, z, z, z, z, z, z, z, z};
+    RowValues<T> buffer[chunk_rows];
+    for (int64_t k0 = 0; k0 < rows; k0 += chunk_rows) {
+      const int n = int(std::min<int64_t>(chunk_rows, rows - k0));
+      for (int k = 0; k < n; ++k) {
+        const auto j = index(k0 + k);
+        T vxj;  // the record field: v_x
+        const auto p = detail::pair_geometry(g, xi, yi, j, vx, vxj);
+        const T v = p.w * p.inv_r2;
+        s.add(p, v);
+        buffer[k] = {p.dx, p.dy, p.w, v, vxj - vxi, j(vy) - vyi};  // u_j - u_i
+      }
+      for (int k = 0; k < n; ++k) {
+        const RowValues<T>& r = buffer[k];
+        const T wdx = r.w * r.dux, wdy = r.w * r.duy;
+        u.gxx += wdx * r.dx;
+        u.gxy += wdx * r.dy;
+        u.gyx += wdy * r.dx;
+        u.gyy += wdy * r.dy;
+        const T vxx = r.v * r.dx * r.dx, vxy = r.v * r.dx * r.dy, vyy = r.v * r.dy * r.dy;
+        u.lxxx -= vxx * r.dux;  // (u_i - u_j) = -(u_j - u_i)
+        u.lxxy -= vxy * r.dux;
+        u.lxyy -= vyy * r.dux;
+        u.lyxx -= vxx * r.duy;
+        u.lyxy -= vxy * r.duy;
+        u.lyyy -= vyy * r.duy;
+      }
+    }
+    finish(s, u, i0);
   }
-  template <class T, class J>
-  void pair(Acc<T>& a, const J& j) const {
-    T vxj;  // the record field: v_x
-    const auto p = detail::pair_geometry(g, a.xi, a.yi, j, vx, vxj);
-    const T v = p.w * p.inv_r2;
-    a.s.add(p, v);
-    const T dux = vxj - a.vxi, duy = j(vy) - a.vyi;  // u_j - u_i
-    const T wdx = p.w * dux, wdy = p.w * duy;
-    a.gxx += wdx * p.dx;
-    a.gxy += wdx * p.dy;
-    a.gyx += wdy * p.dx;
-    a.gyy += wdy * p.dy;
-    const T vxx = v * p.dx * p.dx, vxy = v * p.dx * p.dy, vyy = v * p.dy * p.dy;
-    a.lxxx -= vxx * dux;  // (u_i - u_j) = -(u_j - u_i)
-    a.lxxy -= vxy * dux;
-    a.lxyy -= vyy * dux;
-    a.lyxx -= vxx * duy;
-    a.lyxy -= vxy * duy;
-    a.lyyy -= vyy * duy;
-  }
+
   template <class T>
-  void finish(const Acc<T>& a, int32_t i) const {
-    const auto t = detail::solve_tensors(a.s, solve);
+  void finish(const detail::TensorSums<T>& s, const VelocitySums<T>& a, int32_t i) const {
+    using detail::store;
+    const auto t = detail::solve_tensors(s, solve);
     store(bxx + i, t.bxx);
     store(bxy + i, t.bxy);
     store(byy + i, t.byy);
@@ -77,7 +102,6 @@ struct RenormalisedVelocityDerivativesPass {
     store(dvy_dx + i, gyx);
     store(dvy_dy + i, gyy);
     // eq. 6: <lap u> = 2 Bh : (L - T1 . g), (T1 . g)_ab = T1_abx g_x + T1_aby g_y.
-    const auto& s = a.s;
     const auto lap = [&](const T& lxx, const T& lxy, const T& lyy, const T& gx, const T& gy) {
       const T txx = lxx - (s.t1xxx * gx + s.t1xxy * gy);
       const T txy = lxy - (s.t1xxy * gx + s.t1xyy * gy);
@@ -86,6 +110,23 @@ struct RenormalisedVelocityDerivativesPass {
     };
     store(lap_vx + i, lap(a.lxxx, a.lxxy, a.lxyy, gxx, gxy));
     store(lap_vy + i, lap(a.lyxx, a.lyxy, a.lyyy, gyx, gyy));
+  }
+
+  // The block loop of detail::run_blocks (the same blocks, lanes and rows in the same order).
+  void run(const NeighbourBlocksView& nb, BlockRange range, LoopKind loop) const {
+    for (int32_t b = range.begin; b < range.end; ++b) {
+      const int64_t rows = nb.rows(b);
+      if (loop == LoopKind::simd) {
+        for (int lane0 = 0; lane0 < block_lanes; lane0 += int(simd_width)) {
+          particle<batch_d>(b * block_lanes + lane0, rows,
+                            [&](int64_t k) { return detail::load_index(nb.row(b, k) + lane0); });
+        }
+      } else {
+        for (int lane = 0; lane < block_lanes; ++lane) {
+          particle<double>(b * block_lanes + lane, rows, [&](int64_t k) { return detail::LaneIndex{nb.row(b, k)[lane]}; });
+        }
+      }
+    }
   }
 };
 
@@ -101,7 +142,7 @@ void renormalised_velocity_derivatives(const PairContext& ctx, VectorIn v,
       out.tensors.flags.data(),  out.grad_v.dux_dx.data(),   out.grad_v.dux_dy.data(),
       out.grad_v.duy_dx.data(),  out.grad_v.duy_dy.data(),   out.lap_v.x.data(),
       out.lap_v.y.data(),        detail::TensorSolveParams::from(params)};
-  detail::run_blocks(pass, ctx.blocks, range, loop);
+  pass.run(ctx.blocks, range, loop);
 }
 
 }  // namespace ibsph::kernels
