@@ -109,18 +109,25 @@ void BM_whole_step(benchmark::State& state) {
   auto sim = make_box(int32_t(state.range(0)));
   sim->step();  // warm up: sizes every buffer
   const int64_t builds_before = sim->neighbour_builds();
-  for (auto _ : state) sim->step();
+  // Several steps per iteration, so that even the 2e6 case (one iteration per repetition) times
+  // the lists' rebuilds at the rate the motion requires (about one in 5-7 steps here), not only
+  // steps that reuse them.
+  constexpr int steps_per_iteration = 10;
+  for (auto _ : state)
+    for (int k = 0; k < steps_per_iteration; ++k) sim->step();
   const double n = sim->store().size();
   // The vortex moves at up to 0.05 m/s = c / 20, the falling cylinder's Mach number: the lists
   // are rebuilt about as often as in that case (builds per step, see README, Speed).
-  state.counters["builds_per_step"] = double(sim->neighbour_builds() - builds_before) / double(state.iterations());
-  state.SetItemsProcessed(int64_t(state.iterations() * n));
+  state.counters["builds_per_step"] =
+      double(sim->neighbour_builds() - builds_before) / double(state.iterations() * steps_per_iteration);
+  state.SetItemsProcessed(int64_t(state.iterations() * steps_per_iteration * n));  // particle-steps
   state.counters["particles"] = n;
   state.counters["pairs_per_particle"] = double(sim->search().pairs()) / n;
   state.counters["entries_per_particle"] = double(sim->search().entries()) / n;  // with the block padding
   // Cost per particle-step (the size sweep's flatness measure, issue 8 item 2).
   state.counters["ns_per_particle_step"] =
-      benchmark::Counter(double(state.iterations()) * n * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+      benchmark::Counter(double(state.iterations()) * steps_per_iteration * n * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_whole_step)
     ->ArgsProduct({{30000, 120000, 480000, 2000000}, {1, 2}})
