@@ -3,6 +3,8 @@
 // blocks, so a particle's sums are always done by one thread in one order and results do not
 // depend on the thread count (nor on which thread takes which chunk).
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -19,6 +21,14 @@ namespace ibsph {
 // region costs a few microseconds, and on a loaded machine one descheduled thread stalls the
 // barrier, which made small cases (the channel tests) ten times slower with two threads.
 inline constexpr int32_t min_blocks_per_parallel_pass = 256;
+
+inline int max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
 
 // Inside a parallel region: this thread's number and the region's thread count (0 and 1 outside).
 inline int this_thread() {
@@ -46,25 +56,69 @@ inline kernels::BlockRange this_threads_share(int32_t n) {
 // The same for neighbour blocks.
 inline kernels::BlockRange this_threads_blocks(int32_t n_blocks) { return this_threads_share(n_blocks); }
 
-// The pair passes hand out their blocks in guided chunks (each a share of what is left, at least
-// blocks_per_chunk = 256 particles): a block's sums are done by one thread in one order whichever
-// thread takes it, so the results stay the same on any thread count, and a thread that the
-// (shared, virtual) machine stalls does not hold the other at the pass's closing barrier for
-// the whole of its static half. [measured, falling-cylinder step, 2 threads, 8 interleaved runs,
-// scripts/ab_bench.sh] guided: median 33.4 ms, static halves 34.2 ms, dynamic chunks of 32
-// blocks 42.2 ms (the threads then alternate along the Morton order and share every chunk's
-// neighbours between their caches).
+// The pair passes split their blocks into chunks of blocks_per_chunk (256 particles). Each
+// thread owns a contiguous territory of chunks, the same share of the particles that the
+// static particle loops give it, and works through it from the front; a thread that has
+// finished its own takes what is left of the others' (from their fronts), so that a thread the
+// (shared, virtual) machine stalls does not hold the other at the pass's closing barrier.
+// A chunk's sums are done by one thread in one order whichever thread takes it, so results stay
+// the same on any thread count.
+// [measured, Couette case, 2 threads, per-chunk timers] With guided chunks the threads took the
+// halves of the particle order at random from pass to pass (each did 48-52 % of its chunks in
+// either half); a chunk last touched by the other core took 7.1-7.5 us against 5.7 us for one in
+// the thread's usual half (4.8 us on 1 thread): its data had to come from the other core's
+// cache. Dynamic chunks of 32 blocks, which alternate the threads along the Morton order, were
+// 25 % slower than static halves on the falling step.
 inline constexpr int32_t blocks_per_chunk = 32;
 
-// fn(range) over [0, n_blocks) in guided chunks on the threads; fn must only write what belongs
-// to the range's particles.
+namespace detail {
+// One territory's next unclaimed chunk, on a cache line of its own.
+struct alignas(64) ChunkCursor {
+  std::atomic<int32_t> next{0};
+  int32_t end = 0;
+};
+// Territories beyond this many threads are not kept: larger teams fall back to guided chunks.
+inline constexpr int max_territories = 64;
+}  // namespace detail
+
+// fn(range) over [0, n_blocks) in chunks on the threads, as described above; fn must only write
+// what belongs to the range's particles.
 template <class Fn>
 void for_each_block_range(int32_t n_blocks, Fn&& fn) {
   const int32_t chunks = (n_blocks + blocks_per_chunk - 1) / blocks_per_chunk;
-#pragma omp parallel for schedule(guided, 1) if (n_blocks >= min_blocks_per_parallel_pass)
-  for (int32_t c = 0; c < chunks; ++c) {
+  const auto run_chunk = [&](int32_t c) {
     const int32_t begin = c * blocks_per_chunk;
     fn(kernels::BlockRange{begin, std::min(n_blocks, begin + blocks_per_chunk)});
+  };
+  const int team = max_threads();
+  if (n_blocks < min_blocks_per_parallel_pass || team == 1) {
+    for (int32_t c = 0; c < chunks; ++c) run_chunk(c);
+    return;
+  }
+  if (team > detail::max_territories) {
+#pragma omp parallel for schedule(guided, 1)
+    for (int32_t c = 0; c < chunks; ++c) run_chunk(c);
+    return;
+  }
+  // Territory t: chunks [t * chunks / team, (t + 1) * chunks / team). Every chunk is claimed
+  // exactly once (one fetch_add per claim), even if the team that runs is smaller than `team`:
+  // each thread goes on to the other territories until all are drained.
+  std::array<detail::ChunkCursor, detail::max_territories> cursor;
+  for (int t = 0; t < team; ++t) {
+    cursor[std::size_t(t)].next.store(int32_t(int64_t(chunks) * t / team), std::memory_order_relaxed);
+    cursor[std::size_t(t)].end = int32_t(int64_t(chunks) * (t + 1) / team);
+  }
+#pragma omp parallel num_threads(team)
+  {
+    const int me = this_thread();
+    for (int k = 0; k < team; ++k) {
+      auto& territory = cursor[std::size_t((me + k) % team)];
+      for (;;) {
+        const int32_t c = territory.next.fetch_add(1, std::memory_order_relaxed);
+        if (c >= territory.end) break;
+        run_chunk(c);
+      }
+    }
   }
 }
 
@@ -95,14 +149,6 @@ double parallel_max(int32_t n, double init, Fn&& value) {
     result = nan_max(result, mine);
   }
   return result;
-}
-
-inline int max_threads() {
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
-  return 1;
-#endif
 }
 
 inline void set_threads(int n) {
