@@ -135,20 +135,31 @@ inline double nan_max(double a, double b) {
 }
 
 // The largest value(i) over [0, n) (init if n = 0), NaN if any is NaN, on the threads of the
-// particle loops. Reductions in the engine are either exact like this one (max, min) or done
-// serially in particle order (sums): none depends on the thread count.
+// particle loops. A largest value of zero is returned as +0. Reductions in the engine are either
+// exact like this one (max, min) or done serially in particle order (sums): none depends on the
+// thread count. Each thread's share is a SIMD max reduction, with NaNs tracked apart (the
+// comparison that vectorises drops them); nan_max, which does not vectorise, only combines the
+// threads' results. [measured, perf on the Couette case] The three per-step uses took 2.5 % of
+// a step with nan_max in the loop.
 template <class Fn>
 double parallel_max(int32_t n, double init, Fn&& value) {
   double result = init;
 #pragma omp parallel if (n >= min_particles_per_parallel_loop)
   {
+    const auto [begin, end] = this_threads_share(n);
     double mine = init;
-#pragma omp for schedule(static) nowait
-    for (int32_t i = 0; i < n; ++i) mine = nan_max(mine, value(i));
+    bool any_nan = init != init;
+#pragma omp simd reduction(max : mine) reduction(|| : any_nan)
+    for (int32_t i = begin; i < end; ++i) {
+      const double v = value(i);
+      any_nan = any_nan || v != v;
+      mine = v > mine ? v : mine;
+    }
+    mine = any_nan ? std::numeric_limits<double>::quiet_NaN() : mine + 0.0;  // -0 + 0 = +0
 #pragma omp critical(ibsph_parallel_max)
     result = nan_max(result, mine);
   }
-  return result;
+  return result + 0.0;
 }
 
 inline void set_threads(int n) {
