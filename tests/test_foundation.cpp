@@ -1,6 +1,7 @@
 // Foundation tests (issue 2): particle store registry and Morton sort, neighbour search against
 // brute force, Wendland kernel identities.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -364,4 +365,45 @@ TEST_CASE("Wendland quintic: partition of unity, zero gradient sum, support, der
     integral += w.value(r) * 2 * M_PI * r * (w.h / m);
   }
   REQUIRE(integral == Approx(1.0).epsilon(1e-8));
+}
+
+TEST_CASE("threads: every block goes to exactly one pass call and parallel_max is exact on any team", "[foundation]") {
+  // The pair passes' chunks (engine/parallel.hpp): each thread starts on its own territory and
+  // then takes the others' leftovers; a chunk visited twice, or never, would add or lose a
+  // block's sums. Team sizes beyond the 2 cores too, so that the territories are drained by
+  // threads the machine runs one after the other.
+  const int threads_before = max_threads();
+  for (const int threads : {1, 2, 3, 5}) {
+    set_threads(threads);
+    for (const int32_t n_blocks : {0, 1, 255, 256, 257, 1000, 2269}) {
+      std::vector<std::atomic<int>> visits(static_cast<std::size_t>(n_blocks));
+      std::atomic<int> bad_ranges{0};
+      for_each_block_range(n_blocks, [&](kernels::BlockRange r) {
+        if (r.begin < 0 || r.end > n_blocks || r.begin >= r.end || r.end - r.begin > blocks_per_chunk) ++bad_ranges;
+        for (int32_t b = std::max(0, r.begin); b < std::min(n_blocks, r.end); ++b) ++visits[std::size_t(b)];
+      });
+      INFO("threads " << threads << ", blocks " << n_blocks);
+      CHECK(bad_ranges.load() == 0);
+      CHECK(std::all_of(visits.begin(), visits.end(), [](const std::atomic<int>& v) { return v.load() == 1; }));
+    }
+    // parallel_max against the serial maximum: random values, one NaN (anywhere: the result is
+    // NaN), all zeros of either sign (+0).
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> v(5000);
+    for (auto& a : v) a = u(rng);
+    const int32_t n = int32_t(v.size());
+    CHECK(parallel_max(n, 0.0, [&](int32_t i) { return v[std::size_t(i)]; }) == *std::max_element(v.begin(), v.end()));
+    CHECK(parallel_max(n, 2.0, [&](int32_t i) { return v[std::size_t(i)]; }) == 2.0);
+    CHECK(parallel_max(0, -3.0, [&](int32_t i) { return v[std::size_t(i)]; }) == -3.0);
+    for (const int32_t at : {0, 2499, 4999}) {
+      auto w = v;
+      w[std::size_t(at)] = std::numeric_limits<double>::quiet_NaN();
+      CHECK(std::isnan(parallel_max(n, 0.0, [&](int32_t i) { return w[std::size_t(i)]; })));
+    }
+    const double zero = parallel_max(n, 0.0, [&](int32_t i) { return i % 2 ? -0.0 : 0.0; });
+    CHECK(zero == 0.0);
+    CHECK(!std::signbit(zero));
+  }
+  set_threads(threads_before);
 }
