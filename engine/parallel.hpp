@@ -57,8 +57,8 @@ inline kernels::BlockRange this_threads_share(int32_t n) {
 inline kernels::BlockRange this_threads_blocks(int32_t n_blocks) { return this_threads_share(n_blocks); }
 
 // The pair passes split their blocks into chunks of blocks_per_chunk (256 particles). Each
-// thread owns a contiguous territory of chunks, the same share of the particles that the
-// static particle loops give it, and works through it from the front; a thread that has
+// thread owns a contiguous territory of chunks, about the share of the particles that the
+// static particle loops give it (to within a chunk), and works through it from the front; a thread that has
 // finished its own takes what is left of the others' (from their fronts), so that a thread the
 // (shared, virtual) machine stalls does not hold the other at the pass's closing barrier.
 // A chunk's sums are done by one thread in one order whichever thread takes it, so results stay
