@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <numeric>
@@ -11,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "engine/aligned.hpp"
 #include "engine/morton.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/parallel.hpp"
@@ -406,4 +408,28 @@ TEST_CASE("threads: every block goes to exactly one pass call and parallel_max i
     CHECK(!std::signbit(zero));
   }
   set_threads(threads_before);
+}
+
+TEST_CASE("aligned storage: SIMD-aligned when small, huge-page-aligned when large, and still a vector",
+          "[foundation]") {
+  // The kernels load 64-byte registers from field starts; the large arrays must start on a
+  // 2 MiB boundary, or the kernel cannot back their first and last 2 MiB with huge pages.
+  for (const std::size_t n : {std::size_t(1), std::size_t(7), std::size_t(1000), huge_page_bytes / sizeof(double) - 1,
+                              huge_page_bytes / sizeof(double), std::size_t(300001)}) {
+    aligned_vector<double> v(n);
+    const auto address = reinterpret_cast<std::uintptr_t>(v.data());
+    CHECK(address % simd_alignment == 0);
+    if (n * sizeof(double) >= huge_page_bytes) {
+      CHECK(address % huge_page_bytes == 0);
+    }
+    std::iota(v.begin(), v.end(), 0.0);
+    v.resize(n + 5000, -1.0);  // a reallocation keeps the values
+    const aligned_vector<double> copy = v;
+    REQUIRE(copy.size() == n + 5000);
+    CHECK(copy[n - 1] == double(n - 1));
+    CHECK(copy[n] == -1.0);
+  }
+  aligned_vector<uint8_t> bytes(3 * huge_page_bytes + 1, uint8_t{7});  // not a multiple of the alignment
+  CHECK(reinterpret_cast<std::uintptr_t>(bytes.data()) % huge_page_bytes == 0);
+  CHECK(std::count(bytes.begin(), bytes.end(), uint8_t{7}) == std::ptrdiff_t(bytes.size()));
 }
