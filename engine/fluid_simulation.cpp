@@ -275,12 +275,18 @@ kernels::PairContext FluidSimulation::pair_context_with_records(std::span<Q> q) 
 }
 
 void FluidSimulation::prepare_step() {
+  const bool built_here = prepare_lists();
+  compute_time_step(built_here);
+}
+
+bool FluidSimulation::prepare_lists() {
   const bool built_here = refresh_neighbour_lists();
   if (!ib_.empty()) {  // marker-fluid pairs at r^n, held through both stages (DESIGN 3.9)
     ib_.build(search_, store_[f_.x], store_[f_.y], store_[f_.kind], store_.size(), bodies_, kernel_);
   }
   prepared_ = true;
-  compute_time_step(built_here);
+  dt_pending_ = false;
+  return built_here;
 }
 
 double FluidSimulation::max_displacement_since_build() const {
@@ -321,26 +327,29 @@ bool FluidSimulation::refresh_neighbour_lists() {
 void FluidSimulation::compute_time_step(bool lists_just_built) {
   // eq. 29's dx_min: the smallest distance over the pairs inside the support. The listing
   // measures it when it has just run at these positions (its pairs reach support + skin, so
-  // one beyond the support means there is none inside); otherwise a pass over the lists does.
-  double dmin = std::numeric_limits<double>::infinity();
+  // one beyond the support means there is none inside); otherwise a pass over the lists does
+  // (in step(), the predictor's first pair pass instead: pass_renormalised_velocity_derivatives).
   if (lists_just_built) {
-    dmin = search_.min_pair_distance();
-    if (!(dmin < kernel_.h)) dmin = std::numeric_limits<double>::infinity();
-  } else {
-    const auto nb = search_.blocks();
-    const auto box = search_.periodic_box();
-    const auto x = store_[f_.x], y = store_[f_.y];
-    double r2 = std::numeric_limits<double>::infinity();
-    for_each_block_range(nb.n_blocks(), [&](kernels::BlockRange range) {
-      const double mine = kernels::min_pair_distance_squared(nb, box, x, y, kernel_.h, range);
-#pragma omp critical(ibsph_min_pair_distance)
-      r2 = std::min(r2, mine);  // exact: the same bits on any thread count
-    });
-    dmin = std::sqrt(r2);
+    const double dmin = search_.min_pair_distance();
+    set_time_step(dmin < kernel_.h ? dmin : std::numeric_limits<double>::infinity(), max_speed_squared());
+    return;
   }
-  if (!std::isfinite(dmin)) dmin = params_.dx0;  // no pairs at all: a lone particle
-  min_pair_distance_ = dmin;
-  // V_max over every particle (fluid, walls, bodies); the same bits on any thread count.
+  const auto nb = search_.blocks();
+  const auto box = search_.periodic_box();
+  const auto x = store_[f_.x], y = store_[f_.y];
+  double r2 = std::numeric_limits<double>::infinity();
+  for_each_block_range(nb.n_blocks(), [&](kernels::BlockRange range) {
+    const double mine = kernels::min_pair_distance_squared(nb, box, x, y, kernel_.h, range);
+#pragma omp critical(ibsph_min_pair_distance)
+    r2 = std::min(r2, mine);  // exact: the same bits on any thread count
+  });
+  set_time_step(std::sqrt(r2), max_speed_squared());
+}
+
+double FluidSimulation::max_speed_squared() const {
+  // V_max over every particle (fluid, walls, bodies) at the start of the step, before the
+  // boundary kinematics set the wall and body particles' stage velocities; the same bits on any
+  // thread count.
   const auto vx = store_[f_.vx];
   const auto vy = store_[f_.vy];
   double vmax2 = parallel_max(store_.size(), 0.0, [&](int32_t i) { return vx[i] * vx[i] + vy[i] * vy[i]; });
@@ -348,6 +357,12 @@ void FluidSimulation::compute_time_step(bool lists_just_built) {
     const double v = norm(b.state.velocity) + std::abs(b.state.angular_velocity) * b.shape->bounding_radius();
     vmax2 = std::max(vmax2, v * v);
   }
+  return vmax2;
+}
+
+void FluidSimulation::set_time_step(double dmin, double vmax2) {
+  if (!std::isfinite(dmin)) dmin = params_.dx0;  // no pairs at all: a lone particle
+  min_pair_distance_ = dmin;
   const double umax = params_.c + std::sqrt(vmax2);
   double dt = dmin / umax;  // eq. 29, acoustic limit
   if (params_.mu > 0) dt = std::min(dt, params_.rho0 * dmin * dmin / params_.mu);  // viscous limit
@@ -480,9 +495,23 @@ void FluidSimulation::pass_renormalised_velocity_derivatives() {
       {store_[dvx_dx_], store_[dvx_dy_], store_[dvy_dx_], store_[dvy_dy_]},
       {store_[lap_vx_], store_[lap_vy_]}};
   const kernels::VectorIn v{store_[f_.vx], store_[f_.vy]};
+  // With dt pending (step() with the lists reused), this loop also measures eq. 29's dx_min: it
+  // has every pair's r^2 at r^n already, and dt is first needed by the rates after it.
+  const bool measure = dt_pending_;
+  double r2 = std::numeric_limits<double>::infinity();
   for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) {
-    kernels::renormalised_velocity_derivatives(ctx, v, out, r, params_.renormalisation);
+    double mine = 0;
+    kernels::renormalised_velocity_derivatives(ctx, v, out, r, params_.renormalisation, kernels::LoopKind::simd,
+                                               measure ? &mine : nullptr);
+    if (measure) {
+#pragma omp critical(ibsph_min_pair_distance)
+      r2 = std::min(r2, mine);  // exact: the same bits on any thread count
+    }
   });
+  if (measure) {
+    dt_pending_ = false;
+    set_time_step(std::sqrt(r2), pending_vmax2_);
+  }
 }
 
 void FluidSimulation::pass_boundary_pressure() {
@@ -745,7 +774,15 @@ void FluidSimulation::check_state() const {
 }
 
 void FluidSimulation::step() {
-  prepare_step();
+  // prepare_step(), except that with the lists reused dt is set in the predictor's first pair
+  // pass (the same dx_min, one pass over the lists fewer).
+  const bool built_here = prepare_lists();
+  if (built_here) {
+    compute_time_step(true);
+  } else {
+    pending_vmax2_ = max_speed_squared();  // now: the boundary kinematics change the velocities
+    dt_pending_ = true;
+  }
   stage(0);
   stage(1);
   advect_and_shift();

@@ -193,7 +193,12 @@ class FluidSimulation {
   void advect_and_shift();
   [[nodiscard]] bool shifting_enabled(double vmax2) const;
   bool shifting_displacements(double vmax2);
+  // Lists (and the IB pairs) for the step; true if they were built here. Leaves dt alone.
+  bool prepare_lists();
+  // dt (eq. 29) from the listing's dx_min (just built) or from a pass over the lists.
   void compute_time_step(bool lists_just_built);
+  [[nodiscard]] double max_speed_squared() const;  // eq. 29's V_max^2 at the start of a step
+  void set_time_step(double min_pair_distance, double vmax2);  // eq. 29 (dx_min infinity: no pair)
   // Rebuilds the neighbour lists (Morton sort included) unless they cover the current positions:
   // no particle has moved more than half the skin since the last build. True if it rebuilt.
   bool refresh_neighbour_lists();
@@ -245,6 +250,8 @@ class FluidSimulation {
   double min_pair_distance_ = 0;
   int64_t steps_ = 0;
   bool prepared_ = false;
+  bool dt_pending_ = false;  // step(): dt comes from the predictor's first pair pass
+  double pending_vmax2_ = 0;  // V_max^2 for it, taken before the boundary kinematics
   // lists_current_: search_ holds the lists of built_x_, built_y_ (false before the first build
   // and after load_state, which restores built_x_, built_y_; the next step lists from them
   // again, in the same order, so a resumed run continues bit-exactly). lists_ever_built_ (saved):

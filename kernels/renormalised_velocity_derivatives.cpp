@@ -9,6 +9,7 @@
 #include "kernels/renormalisation_solve.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace ibsph::kernels {
 
@@ -24,6 +25,7 @@ struct RenormalisedVelocityDerivativesPass {
   double *dvx_dx, *dvx_dy, *dvy_dx, *dvy_dy;
   double *lap_vx, *lap_vy;
   detail::TensorSolveParams solve;
+  double min_r2_below;  // track min r^2 over the pairs j != i with r^2 < this (eq. 29's dx_min)
 
   // A particle's pair loop runs in two sweeps over each chunk of up to `chunk_rows` rows: the
   // first computes the pair geometry and the 16 tensor sums and keeps, per row, what the
@@ -45,9 +47,10 @@ struct RenormalisedVelocityDerivativesPass {
     T lyxx, lyxy, lyyy;       // L for V_y
   };
 
-  // Lanes i0.. (T wide), over the rows index(0) .. index(rows - 1).
-  template <class T, class Index>
-  void particle(int32_t i0, int64_t rows, const Index& index) const {
+  // Lanes i0.. (T wide), over the rows index(0) .. index(rows - 1). With track_min, also the
+  // smallest r^2 over the listed pairs j != i below min_r2_below, into `smallest`.
+  template <class T, bool track_min, class Index, class NotSelf>
+  void particle(int32_t i0, int64_t rows, const Index& index, const NotSelf& not_self, T& smallest) const {
     const T xi = detail::load<T>(g.x + i0), yi = detail::load<T>(g.y + i0);
     const T vxi = detail::load<T>(vx + i0), vyi = detail::load<T>(vy + i0);
     auto s = detail::TensorSums<T>::zero();
@@ -66,6 +69,16 @@ struct RenormalisedVelocityDerivativesPass {
       }
       for (int k = 0; k < n; ++k) {
         const RowValues<T>& r = buffer[k];
+        if constexpr (track_min) {
+          // r^2 as kernels::min_pair_distance_squared computes it, the padding left out by index.
+          // Here rather than in the first sweep, where the extra use of p.r2 changed GCC's FMA
+          // contraction of the sums (B, Bh, grad V and lap V then differed by an ulp).
+          using detail::select;
+          using std::min;
+          using xsimd::min;
+          const T r2 = r.dx * r.dx + r.dy * r.dy;
+          smallest = select(detail::both(not_self(k0 + k), r2 < T(min_r2_below)), min(smallest, r2), smallest);
+        }
         const T wdx = r.w * r.dux, wdy = r.w * r.duy;
         u.gxx += wdx * r.dx;
         u.gxy += wdx * r.dy;
@@ -113,20 +126,38 @@ struct RenormalisedVelocityDerivativesPass {
   }
 
   // The block loop of detail::run_blocks (the same blocks, lanes and rows in the same order).
-  void run(const NeighbourBlocksView& nb, BlockRange range, LoopKind loop) const {
+  // Returns the smallest tracked r^2 (infinity if none or not tracked).
+  template <bool track_min>
+  double run(const NeighbourBlocksView& nb, BlockRange range, LoopKind loop) const {
+    constexpr double none = std::numeric_limits<double>::infinity();
+    double smallest = none;
     for (int32_t b = range.begin; b < range.end; ++b) {
       const int64_t rows = nb.rows(b);
       if (loop == LoopKind::simd) {
         for (int lane0 = 0; lane0 < block_lanes; lane0 += int(simd_width)) {
-          particle<batch_d>(b * block_lanes + lane0, rows,
-                            [&](int64_t k) { return detail::load_index(nb.row(b, k) + lane0); });
+          const int32_t i0 = b * block_lanes + lane0;
+          batch_d lanes(none);
+          particle<batch_d, track_min>(
+              i0, rows, [&](int64_t k) { return detail::load_index(nb.row(b, k) + lane0); },
+              [&](int64_t k) { return lanes_not_equal(nb.row(b, k) + lane0, i0); }, lanes);
+          if constexpr (track_min) {
+            alignas(64) double each[simd_width];
+            lanes.store_aligned(each);
+            smallest = std::min(smallest, *std::min_element(each, each + simd_width));
+          }
         }
       } else {
         for (int lane = 0; lane < block_lanes; ++lane) {
-          particle<double>(b * block_lanes + lane, rows, [&](int64_t k) { return detail::LaneIndex{nb.row(b, k)[lane]}; });
+          const int32_t i = b * block_lanes + lane;
+          double one = none;
+          particle<double, track_min>(
+              i, rows, [&](int64_t k) { return detail::LaneIndex{nb.row(b, k)[lane]}; },
+              [&](int64_t k) { return nb.row(b, k)[lane] != i; }, one);
+          if constexpr (track_min) smallest = std::min(smallest, one);
         }
       }
     }
+    return smallest;
   }
 };
 
@@ -134,15 +165,21 @@ struct RenormalisedVelocityDerivativesPass {
 
 void renormalised_velocity_derivatives(const PairContext& ctx, VectorIn v,
                                        const RenormalisedVelocityDerivativesOut& out, BlockRange range,
-                                       const RenormalisationParams& params, LoopKind loop) {
+                                       const RenormalisationParams& params, LoopKind loop,
+                                       double* min_r2_below_support) {
   const RenormalisedVelocityDerivativesPass pass{
       detail::Geometry(ctx),     v.x.data(),                 v.y.data(),
       out.tensors.b.xx.data(),   out.tensors.b.xy.data(),    out.tensors.b.yy.data(),
       out.tensors.bh.xx.data(),  out.tensors.bh.xy.data(),   out.tensors.bh.yy.data(),
       out.tensors.flags.data(),  out.grad_v.dux_dx.data(),   out.grad_v.dux_dy.data(),
       out.grad_v.duy_dx.data(),  out.grad_v.duy_dy.data(),   out.lap_v.x.data(),
-      out.lap_v.y.data(),        detail::TensorSolveParams::from(params)};
-  pass.run(ctx.blocks, range, loop);
+      out.lap_v.y.data(),        detail::TensorSolveParams::from(params),
+      ctx.kernel.h * ctx.kernel.h};
+  if (min_r2_below_support == nullptr) {
+    pass.run<false>(ctx.blocks, range, loop);
+  } else {
+    *min_r2_below_support = pass.run<true>(ctx.blocks, range, loop);
+  }
 }
 
 }  // namespace ibsph::kernels

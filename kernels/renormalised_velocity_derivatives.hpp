@@ -21,8 +21,12 @@ struct RenormalisedVelocityDerivativesOut {
 };
 
 // Reads ctx.records if present, with q = v.x (pack_pair_records(ctx, v.x, ...)).
+// If min_r2_below_support is given, it also receives what kernels::min_pair_distance_squared
+// (ctx.blocks, ctx.box, ctx.x, ctx.y, ctx.kernel.h, range) returns, the same bits: eq. 29's dx_min
+// at these positions, measured in the pair loop that already has every r^2 (a pass the less).
 void renormalised_velocity_derivatives(const PairContext& ctx, VectorIn v,
                                        const RenormalisedVelocityDerivativesOut& out, BlockRange range,
-                                       const RenormalisationParams& params = {}, LoopKind loop = LoopKind::simd);
+                                       const RenormalisationParams& params = {}, LoopKind loop = LoopKind::simd,
+                                       double* min_r2_below_support = nullptr);
 
 }  // namespace ibsph::kernels

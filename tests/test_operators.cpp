@@ -22,6 +22,7 @@
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
 #include "kernels/derivatives.hpp"
+#include "kernels/pair_distance.hpp"
 #include "kernels/renormalised_velocity_derivatives.hpp"
 #include "kernels/renormalisation.hpp"
 
@@ -764,6 +765,26 @@ TEST_CASE("operators: SIMD and scalar loops agree on 1e5 particles", "[operators
     pressure_second_derivatives(ctx, ts.b(), ts.bh(), {p, rho}, g, sa[0], sa[1], all, k);
     pressure_second_derivatives(ctx_p, ts.b(), ts.bh(), {p, rho}, g, sb[0], sb[1], all, k);
     for (int q = 0; q < 2; ++q) same_bits(sa[q], sb[q]);
+    // The first pass measuring eq. 29's dx_min on the way (FluidSimulation::step with the lists
+    // reused): the outputs keep their bits, and the SIMD loop's minimum is the dx_min pass's.
+    Tensors tm(c);
+    Field gm[4] = {c.field(), c.field(), c.field(), c.field()};
+    Field lm[2] = {c.field(), c.field()};
+    double min_r2 = -1;
+    renormalised_velocity_derivatives(ctx_v, {vx, vy}, {tm.out(), {gm[0], gm[1], gm[2], gm[3]}, {lm[0], lm[1]}}, all,
+                                      {}, k, &min_r2);
+    for (const auto& [a, b] : {std::pair{&ta.bxx, &tm.bxx}, {&ta.bhyy, &tm.bhyy}}) same_bits(*a, *b);
+    for (int q = 0; q < 4; ++q) same_bits(ga[q], gm[q]);
+    for (int q = 0; q < 2; ++q) same_bits(la[q], lm[q]);
+    const double pass_r2 = min_pair_distance_squared(ctx.blocks, ctx.box, ctx.x, ctx.y, ctx.kernel.h, all);
+    INFO((o ? "simd" : "scalar") << " loop: min r^2 " << min_r2 << ", dx_min pass " << pass_r2);
+    REQUIRE(pass_r2 > 0);
+    REQUIRE(pass_r2 < ctx.kernel.h * ctx.kernel.h);
+    if (k == LoopKind::simd) {
+      CHECK(min_r2 == pass_r2);  // the same arithmetic on the same values
+    } else {
+      CHECK(min_r2 == Approx(pass_r2).epsilon(1e-15));  // scalar vs SIMD: FMA contraction, one rounding
+    }
   }
   CHECK(differing == 0);
 }
