@@ -160,6 +160,7 @@ BENCHMARK(BM_pipeline_pass)
 
 // The start of a step: rebuild 1 = Morton sort + neighbour blocks + dt from the listing (a step
 // that rebuilds); rebuild 0 = the lists reused: the displacement test + dt from a pass over them.
+// (step() with the lists reused skips that pass: the predictor's first pair pass measures dx_min.)
 void BM_prepare_step(benchmark::State& state) {
   set_threads(int(state.range(0)));
   const bool rebuild = state.range(1) != 0;
