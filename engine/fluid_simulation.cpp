@@ -337,11 +337,8 @@ void FluidSimulation::compute_time_step(bool lists_just_built) {
   const auto nb = search_.blocks();
   const auto box = search_.periodic_box();
   const auto x = store_[f_.x], y = store_[f_.y];
-  double r2 = std::numeric_limits<double>::infinity();
-  for_each_block_range(nb.n_blocks(), [&](kernels::BlockRange range) {
-    const double mine = kernels::min_pair_distance_squared(nb, box, x, y, kernel_.h, range);
-#pragma omp critical(ibsph_min_pair_distance)
-    r2 = std::min(r2, mine);  // exact: the same bits on any thread count
+  const double r2 = min_over_block_ranges(nb.n_blocks(), [&](kernels::BlockRange range) {
+    return kernels::min_pair_distance_squared(nb, box, x, y, kernel_.h, range);
   });
   set_time_step(std::sqrt(r2), max_speed_squared());
 }
@@ -497,21 +494,21 @@ void FluidSimulation::pass_renormalised_velocity_derivatives() {
   const kernels::VectorIn v{store_[f_.vx], store_[f_.vy]};
   // With dt pending (step() with the lists reused), this loop also measures eq. 29's dx_min: it
   // has every pair's r^2 at r^n already, and dt is first needed by the rates after it.
-  const bool measure = dt_pending_;
-  double r2 = std::numeric_limits<double>::infinity();
-  for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) {
-    double mine = 0;
+  const auto run = [&](kernels::BlockRange r, double* min_r2) {
     kernels::renormalised_velocity_derivatives(ctx, v, out, r, params_.renormalisation, kernels::LoopKind::simd,
-                                               measure ? &mine : nullptr);
-    if (measure) {
-#pragma omp critical(ibsph_min_pair_distance)
-      r2 = std::min(r2, mine);  // exact: the same bits on any thread count
-    }
-  });
-  if (measure) {
-    dt_pending_ = false;
-    set_time_step(std::sqrt(r2), pending_vmax2_);
+                                               min_r2);
+  };
+  if (!dt_pending_) {
+    for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) { run(r, nullptr); });
+    return;
   }
+  const double r2 = min_over_block_ranges(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) {
+    double mine = 0;
+    run(r, &mine);
+    return mine;
+  });
+  dt_pending_ = false;
+  set_time_step(std::sqrt(r2), pending_vmax2_);
 }
 
 void FluidSimulation::pass_boundary_pressure() {

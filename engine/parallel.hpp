@@ -134,6 +134,19 @@ inline double nan_max(double a, double b) {
   return a < b ? b : a;
 }
 
+// The smallest fn(range) over the chunks of for_each_block_range (infinity if none). A min is
+// exact whatever the order, so the result is the same bits on any thread count.
+template <class Fn>
+double min_over_block_ranges(int32_t n_blocks, Fn&& fn) {
+  double result = std::numeric_limits<double>::infinity();
+  for_each_block_range(n_blocks, [&](kernels::BlockRange range) {
+    const double mine = fn(range);
+#pragma omp critical(ibsph_min_over_block_ranges)
+    result = std::min(result, mine);
+  });
+  return result;
+}
+
 // The largest value(i) over [0, n) (init if n = 0), NaN if any is NaN, on the threads of the
 // particle loops. A largest value of zero is returned as +0. Reductions in the engine are either
 // exact like this one (max, min) or done serially in particle order (sums): none depends on the

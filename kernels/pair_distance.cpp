@@ -37,9 +37,7 @@ double min_pair_distance_squared(const NeighbourBlocksView& nb, const PeriodicBo
       }
     }
   }
-  alignas(64) double lanes[simd_width];
-  smallest.store_aligned(lanes);
-  return *std::min_element(lanes, lanes + simd_width);
+  return lanes_min(smallest);
 }
 
 }  // namespace ibsph::kernels

@@ -140,11 +140,7 @@ struct RenormalisedVelocityDerivativesPass {
           particle<batch_d, track_min>(
               i0, rows, [&](int64_t k) { return detail::load_index(nb.row(b, k) + lane0); },
               [&](int64_t k) { return lanes_not_equal(nb.row(b, k) + lane0, i0); }, lanes);
-          if constexpr (track_min) {
-            alignas(64) double each[simd_width];
-            lanes.store_aligned(each);
-            smallest = std::min(smallest, *std::min_element(each, each + simd_width));
-          }
+          if constexpr (track_min) smallest = std::min(smallest, lanes_min(lanes));
         }
       } else {
         for (int lane = 0; lane < block_lanes; ++lane) {

@@ -3,6 +3,7 @@
 // AVX-512 here) or for baseline x86-64 with IBSPH_PORTABLE.
 #include <xsimd/xsimd.hpp>
 
+#include <algorithm>
 #include <cstdint>
 
 namespace ibsph::kernels {
@@ -36,6 +37,13 @@ inline batch_d gather(const double* base, const int32_t* index) {
   alignas(64) int64_t wide[simd_width];
   for (std::size_t l = 0; l < simd_width; ++l) wide[l] = index[l];
   return gather(base, batch_i64::load_aligned(wide));
+}
+
+// The smallest of a batch's lanes (std::min order: a NaN lane after the first is dropped).
+inline double lanes_min(const batch_d& v) {
+  alignas(64) double lanes[simd_width];
+  v.store_aligned(lanes);
+  return *std::min_element(lanes, lanes + simd_width);
 }
 
 // Bit l set when lane l of the comparison is true.
