@@ -8,7 +8,7 @@
 #include <cmath>
 #include <memory>
 
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 #include "engine/parallel.hpp"
 
 namespace {
@@ -17,7 +17,7 @@ using namespace ibsph;
 
 // method: the IB method (the lattice fills the body) or, for comparison, the direct method (body
 // particles, the lattice cut out).
-std::unique_ptr<FluidSimulation> make_falling_cylinder(int sweeps, BodyMethod method = BodyMethod::immersed_boundary) {
+std::unique_ptr<Simulation> make_falling_cylinder(int sweeps, BodyMethod method = BodyMethod::immersed_boundary) {
   const double dx = 1e-4, width = 0.02, height = 0.06, radius = 0.00125;
   FluidParameters p;
   p.dx0 = dx;
@@ -29,7 +29,7 @@ std::unique_ptr<FluidSimulation> make_falling_cylinder(int sweeps, BodyMethod me
   p.gravity = {0, -9.81};
   p.body_method = method;
   p.ib_sweeps = sweeps;
-  auto sim = std::make_unique<FluidSimulation>(p, SearchDomain{-dx, width + dx, -dx, height + dx, false, false});
+  auto sim = std::make_unique<Simulation>(p, SearchDomain{-dx, width + dx, -dx, height + dx, false, false});
   const int32_t wall = sim->add_wall({});
   sim->add_wall_segment(wall, {0, 0}, {width, 0}, {0, 1});
   sim->add_wall_segment(wall, {0, height}, {width, height}, {0, -1});
@@ -46,7 +46,7 @@ std::unique_ptr<FluidSimulation> make_falling_cylinder(int sweeps, BodyMethod me
   // input of the IB pass is computed.
   for (int s = 0; s < 3; ++s) sim->step();
   sim->prepare_step();
-  for (const auto pass : FluidSimulation::pipeline_passes()) sim->run_pass(pass);
+  for (const auto pass : Simulation::pipeline_passes()) sim->run_pass(pass);
   return sim;
 }
 
@@ -90,7 +90,7 @@ BENCHMARK(BM_ib_stage_pass)->Arg(1)->Arg(3)->ArgName("sweeps")->Unit(benchmark::
 void BM_ib_build(benchmark::State& state) {
   auto sim = make_falling_cylinder(1);
   const auto& st = sim->store();
-  const auto& f = sim->fields();
+  const auto& f = sim->core_fields();
   const kernels::WendlandQuintic kernel(sim->support_radius());
   auto& ib = sim->immersed_boundary();
   for (auto _ : state) ib.build(sim->search(), st[f.x], st[f.y], st[f.kind], st.size(), sim->bodies(), kernel);

@@ -17,7 +17,7 @@
 
 #include <xsimd/xsimd.hpp>
 
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 #include "engine/parallel.hpp"
 
 namespace {
@@ -26,7 +26,7 @@ using namespace ibsph;
 
 // A square box of side n_side * dx0 with walls, filled with a Taylor-Green-like velocity field so
 // that every term (pressure, viscosity, shifting) is active.
-std::unique_ptr<FluidSimulation> make_box(int32_t total_particles) {
+std::unique_ptr<Simulation> make_box(int32_t total_particles) {
   const auto n_side = static_cast<int32_t>(std::lround(std::sqrt(double(total_particles))));
   const double dx = 1.0 / n_side, side = n_side * dx;
   FluidParameters p;
@@ -36,7 +36,7 @@ std::unique_ptr<FluidSimulation> make_box(int32_t total_particles) {
   p.c = 1.0;
   p.shifting = ShiftingLaw::fickian;  // the scenarios' default law, A = 2
   p.fickian_a = 2;
-  auto sim = std::make_unique<FluidSimulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
+  auto sim = std::make_unique<Simulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
   const int32_t wall = sim->add_wall({});
   sim->add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
   sim->add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
@@ -140,7 +140,7 @@ void BM_pipeline_pass(benchmark::State& state) {
   auto sim = make_box(120000);
   sim->step();
   sim->prepare_step();
-  auto passes = FluidSimulation::pipeline_passes();
+  auto passes = Simulation::pipeline_passes();
   passes.push_back("shifting_displacements");
   const auto name = passes[std::size_t(state.range(0))];
   for (const auto pass : passes) sim->run_pass(pass);  // every input of every pass is computed

@@ -29,7 +29,7 @@ npy::RecordTable make_body_table() {
                            {"contact_fx", 'f'}, {"contact_fy", 'f'}});
 }
 
-void record_bodies(const FluidSimulation& sim, npy::RecordTable& table) {
+void record_bodies(const Simulation& sim, npy::RecordTable& table) {
   const auto& bodies = sim.bodies();
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const auto& b = bodies[k];
@@ -39,9 +39,9 @@ void record_bodies(const FluidSimulation& sim, npy::RecordTable& table) {
   }
 }
 
-void write_snapshot(const FluidSimulation& sim, const std::filesystem::path& path) {
+void write_snapshot(const Simulation& sim, const std::filesystem::path& path) {
   const auto& s = sim.store();
-  const auto& f = sim.fields();
+  const auto& f = sim.core_fields();
   const std::size_t n = std::size_t(s.size());
   auto real = [&](FieldId<double> id) { return std::span<const double>(s[id].data(), n); };
   const std::vector<npy::Column> columns{
@@ -62,7 +62,7 @@ class Progress {
  public:
   Progress(bool quiet, double t_start, double t_end)
       : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), t_start_(t_start), t_end_(t_end) {}
-  void update(const FluidSimulation& sim, bool force = false) {
+  void update(const Simulation& sim, bool force = false) {
     if (quiet_) return;
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
@@ -77,7 +77,7 @@ class Progress {
     std::fflush(stderr);
     last_ = now;
   }
-  void start(const FluidSimulation& sim) { steps_start_ = sim.steps(); }
+  void start(const Simulation& sim) { steps_start_ = sim.steps(); }
   void finish() {
     if (!quiet_ && tty_) std::fprintf(stderr, "\n");
   }
@@ -125,7 +125,7 @@ class StopSignals {
 const char* signal_name(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "a signal"; }
 
 // ---- checkpoint payload ----------------------------------------------------------------------
-// [parameters JSON] [FluidSimulation::save_state] [driver state: next record, snapshot and
+// [parameters JSON] [Simulation::save_state] [driver state: next record, snapshot and
 // checkpoint times, wall seconds and resumes so far, the bodies and snapshots tables]
 
 std::filesystem::path checkpoint_path(const RunSettings& s) { return s.out / "checkpoint.bin"; }
@@ -232,7 +232,7 @@ void prepare_output_folder(const RunSettings& settings, const nlohmann::json& pa
   }
 }
 
-int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann::json& parameters) {
+int run_to_end(Simulation& sim, const RunSettings& settings, const nlohmann::json& parameters) {
   namespace fs = std::filesystem;
   if (!settings.resume) prepare_output_folder(settings, parameters);
   const StopSignals signals;  // from here on SIGINT / SIGTERM stop the run after its current step

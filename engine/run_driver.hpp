@@ -26,7 +26,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 
 namespace ibsph {
 
@@ -62,6 +62,6 @@ inline constexpr int exit_sigterm = 143;
 // mismatch is a CheckpointError, thrown before anything is written). Returns 0, exit_blow_up
 // after writing the last good snapshot and the message (also printed on stderr), or exit_sigint /
 // exit_sigterm after writing the checkpoint.
-int run_to_end(FluidSimulation& sim, const RunSettings& settings, const nlohmann::json& parameters);
+int run_to_end(Simulation& sim, const RunSettings& settings, const nlohmann::json& parameters);
 
 }  // namespace ibsph

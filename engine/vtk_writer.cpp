@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "engine/atomic_file.hpp"
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 
 namespace ibsph::vtk {
 
@@ -185,9 +185,9 @@ void write_polydata(const fs::path& path, const PolyData& d) {
   write_file_atomically(path, [&](std::ostream& out) { doc.write(out); });
 }
 
-void write_particles(const fs::path& path, const FluidSimulation& sim) {
+void write_particles(const fs::path& path, const Simulation& sim) {
   const auto& s = sim.store();
-  const auto& f = sim.fields();
+  const auto& f = sim.core_fields();
   const std::size_t n = std::size_t(s.size());
   std::vector<double> points(3 * n), velocity(3 * n);
   std::vector<int64_t> connectivity(n), offsets(n);
@@ -222,7 +222,7 @@ void write_particles(const fs::path& path, const FluidSimulation& sim) {
   write_polydata(path, d);
 }
 
-void write_bodies(const fs::path& path, const FluidSimulation& sim, int samples_per_body) {
+void write_bodies(const fs::path& path, const Simulation& sim, int samples_per_body) {
   if (samples_per_body < 3) throw std::invalid_argument("vtk::write_bodies: samples_per_body must be at least 3");
   const auto& bodies = sim.bodies();
   std::vector<double> points, velocity;
@@ -302,7 +302,7 @@ SnapshotSeries::SnapshotSeries(const fs::path& dir)
   fs::create_directories(dir_);
 }
 
-void SnapshotSeries::write(const FluidSimulation& sim, int index) {
+void SnapshotSeries::write(const Simulation& sim, int index) {
   char particles[64], bodies[64];
   std::snprintf(particles, sizeof particles, "particles_%06d.vtp", index);
   std::snprintf(bodies, sizeof bodies, "bodies_%06d.vtp", index);

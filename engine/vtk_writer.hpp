@@ -28,7 +28,7 @@
 #include <vector>
 
 namespace ibsph {
-class FluidSimulation;
+class Simulation;
 }
 
 namespace ibsph::vtk {
@@ -67,14 +67,14 @@ void write_polydata(const std::filesystem::path& path, const PolyData& data);
 // The particle snapshot of `sim` at its current time, as a .vtp (field data TimeValue [s] and
 // Step). Positions are Points with z = 0; point data id (Int32), kind (UInt8: 0 fluid, 1 wall,
 // 2 body surface), owner (Int32), velocity (Float64 x3, [m/s], z = 0), rho [kg/m^3], p [Pa].
-void write_particles(const std::filesystem::path& path, const FluidSimulation& sim);
+void write_particles(const std::filesystem::path& path, const Simulation& sim);
 
 // The bodies of `sim` at its current time, as a .vtp: each body's outline a closed polyline of
 // `samples_per_body` points (z = 0) taken from BodyShape::surface, which returns the points in
 // order along the outline. Point data: body (Int32), velocity (x3, V + omega x r [m/s]). Cell
 // data, one cell per body: body, centre (x3) [m], velocity (x3) [m/s], theta [rad],
 // omega [rad/s], force (x3) [N/m], torque [N], contact_force (x3) [N/m]. Field data TimeValue, Step.
-void write_bodies(const std::filesystem::path& path, const FluidSimulation& sim, int samples_per_body = 128);
+void write_bodies(const std::filesystem::path& path, const Simulation& sim, int samples_per_body = 128);
 
 // A ParaView collection (.pvd): one DataSet per (time, file), files relative to the .pvd's
 // folder. Every add() rewrites the whole file atomically, so a reader always sees a valid list
@@ -98,7 +98,7 @@ class SnapshotSeries {
  public:
   explicit SnapshotSeries(const std::filesystem::path& dir);  // creates DIR
   // Writes the two .vtp files of snapshot `index`, then rewrites both collections.
-  void write(const FluidSimulation& sim, int index);
+  void write(const Simulation& sim, int index);
 
  private:
   std::filesystem::path dir_;

@@ -1,7 +1,7 @@
 #pragma once
 // The smallest pair distance over the neighbour blocks, for the time step (eq. 29: dt is set by
 // the current smallest pair distance). The neighbour search measures it while it lists; when the
-// lists are reused from an earlier step (a skin, engine/fluid_simulation.hpp), the particles have
+// lists are reused from an earlier step (a skin, engine/simulation.hpp), the particles have
 // moved since, and this pass measures it again at the current positions.
 #include <cstdint>
 #include <span>

@@ -7,7 +7,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 #include "engine/rigid_body.hpp"
 
 using namespace ibsph;
@@ -62,8 +62,9 @@ TEST_CASE("a body at rest in fluid at rest, without gravity, stays at rest", "[b
   p.mu = 0.01;
   p.c = 1;
   p.p0 = 100;
+  p.shifting = ShiftingLaw::xu;  // eq. 30
   p.beta = 0.02;
-  FluidSimulation sim(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
+  Simulation sim(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
   const int32_t wall = sim.add_wall({});
   sim.add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
   sim.add_wall_segment(wall, {0, side}, {side, side}, {0, -1});

@@ -32,7 +32,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
 
@@ -56,11 +56,11 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-bool is_fluid(const FluidSimulation& sim, int32_t i) {
-  return sim.store()[sim.fields().kind][std::size_t(i)] == static_cast<uint8_t>(ParticleKind::fluid);
+bool is_fluid(const Simulation& sim, int32_t i) {
+  return sim.store()[sim.core_fields().kind][std::size_t(i)] == static_cast<uint8_t>(ParticleKind::fluid);
 }
 
-double relative_mass_change(const FluidSimulation& sim, double m0) { return std::abs(sim.monitor().mass - m0) / m0; }
+double relative_mass_change(const Simulation& sim, double m0) { return std::abs(sim.monitor().mass - m0) / m0; }
 
 // ---- series solutions ---------------------------------------------------------------------------
 // Both are Fourier sine series in y with factors exp(-n^2 a), a = pi^2 nu t / L^2 > 0. The terms'
@@ -121,14 +121,14 @@ struct ChannelCase {
   [[nodiscard]] int32_t fluid_particles() const { return int32_t(n_along) * (n_across - 1); }
 };
 
-std::unique_ptr<FluidSimulation> make_channel(const ChannelCase& cc) {
+std::unique_ptr<Simulation> make_channel(const ChannelCase& cc) {
   const double dx0 = cc.dx0();
   FluidParameters p;
   p.dx0 = dx0;
   p.rho0 = cc.rho0;
   p.mu = cc.rho0 * cc.nu;
   p.c = cc.c;
-  p.beta = 0;  // lattice flow parallel to the walls: no shifting needed (issue 4)
+  p.shifting = ShiftingLaw::off;  // lattice flow parallel to the walls: no shifting needed
   p.body_force = cc.body_force;
   SearchDomain domain;
   domain.x_min = 0;
@@ -136,12 +136,12 @@ std::unique_ptr<FluidSimulation> make_channel(const ChannelCase& cc) {
   domain.y_min = 0;
   domain.y_max = cc.gap;
   domain.periodic_x = true;
-  auto sim = std::make_unique<FluidSimulation>(p, domain);
+  auto sim = std::make_unique<Simulation>(p, domain);
   for (int k = 1; k < cc.n_across; ++k) {
     for (int i = 0; i < cc.n_along; ++i) sim->add_fluid_particle({(i + 0.5) * dx0, k * dx0});
   }
-  const int32_t bottom = sim->add_wall(WallMotion{});
-  const int32_t top = sim->add_wall(WallMotion{{cc.top_wall_speed, 0}});
+  const int32_t bottom = sim->add_wall(Wall{});
+  const int32_t top = sim->add_wall(Wall{{cc.top_wall_speed, 0}});
   sim->add_wall_segment(bottom, {0, 0}, {domain.x_max - dx0, 0}, {0, 1});
   sim->add_wall_segment(top, {0, cc.gap}, {domain.x_max - dx0, cc.gap}, {0, -1});
   // One wall particle per dx0 on each wall, none duplicated across the periodic seam.
@@ -180,7 +180,7 @@ ChannelRun run_channel(const ChannelCase& cc, std::span<const double> times, con
     // run_until does not shorten the last step: compare at the time actually reached.
     ChannelSample s;
     s.time = sim->time();
-    const auto& f = sim->fields();
+    const auto& f = sim->core_fields();
     const auto y = sim->store()[f.y];
     const auto vx = sim->store()[f.vx];
     const auto vy = sim->store()[f.vy];
@@ -304,9 +304,10 @@ TaylorGreenResult run_taylor_green(const TaylorGreenCase& tg) {
   p.rho0 = tg.rho0;
   p.mu = tg.rho0 * tg.nu;
   p.c = tg.c;
+  p.shifting = ShiftingLaw::xu;  // eq. 30
   p.beta = tg.beta;
   SearchDomain domain{0, tg.length, 0, tg.length, true, true};
-  FluidSimulation sim(p, domain);
+  Simulation sim(p, domain);
   const double k = 2 * pi / tg.length;
   double ke_lattice = 0;
   for (int j = 0; j < tg.n; ++j) {
@@ -387,10 +388,11 @@ TEST_CASE("flows: neighbour lists with a skin hold every pair inside the support
   p.rho0 = 1;
   p.mu = 0.01;
   p.c = 10;
+  p.shifting = ShiftingLaw::xu;  // eq. 30
   p.beta = 0.05;
   p.neighbour_skin_dx0 = skin;
   const SearchDomain domain{0, length, 0, length, true, true};
-  FluidSimulation sim(p, domain);
+  Simulation sim(p, domain);
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   for (int j = 0; j < n; ++j) {
@@ -405,7 +407,7 @@ TEST_CASE("flows: neighbour lists with a skin hold every pair inside the support
   int64_t checked_pairs = 0;
   for (int s = 0; s < steps; ++s) {
     sim.prepare_step();  // step() prepares again at the same positions: the same lists
-    const auto x = sim.store()[sim.fields().x], y = sim.store()[sim.fields().y];
+    const auto x = sim.store()[sim.core_fields().x], y = sim.store()[sim.core_fields().y];
     const auto r2_of = [&](int32_t i, int32_t j) {
       double dx = x[i] - x[j], dy = y[i] - y[j];
       box.minimum_image(dx, dy);
@@ -482,11 +484,11 @@ TEST_CASE("flows: fluid at rest in a closed box with a background pressure stays
   // the wall, DESIGN 3.11).
   const double side = (n + 1) * dx0;
   SearchDomain domain{0, side, 0, side, false, false};
-  FluidSimulation sim(p, domain);
+  Simulation sim(p, domain);
   for (int j = 1; j <= n; ++j) {
     for (int i = 1; i <= n; ++i) sim.add_fluid_particle({i * dx0, j * dx0}, {}, p.p0);
   }
-  const int32_t wall = sim.add_wall(WallMotion{});
+  const int32_t wall = sim.add_wall(Wall{});
   sim.add_wall_segment(wall, {dx0, 0}, {n * dx0, 0}, {0, 1});         // bottom
   sim.add_wall_segment(wall, {dx0, side}, {n * dx0, side}, {0, -1});  // top
   sim.add_wall_segment(wall, {0, dx0}, {0, n * dx0}, {1, 0});         // left
@@ -509,7 +511,7 @@ TEST_CASE("flows: fluid at rest in a closed box with a background pressure stays
     sim.step();
     max_mass_change = std::max(max_mass_change, relative_mass_change(sim, m0.mass));
   }
-  const auto& f = sim.fields();
+  const auto& f = sim.core_fields();
   const auto& st = sim.store();
   double max_speed = 0, max_dp = 0, max_drho = 0, max_wall_dp = 0;
   for (int32_t i = 0; i < st.size(); ++i) {

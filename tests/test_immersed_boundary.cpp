@@ -28,7 +28,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/aligned.hpp"
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 #include "engine/immersed_boundary.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/parallel.hpp"
@@ -283,19 +283,21 @@ struct BoxCase {
   int sweeps = 1;
 };
 
-std::unique_ptr<FluidSimulation> make_box(const BoxCase& bc) {
+std::unique_ptr<Simulation> make_box(const BoxCase& bc) {
   FluidParameters p;
   p.dx0 = bc.dx;
   p.rho0 = 1000;
   p.mu = bc.mu;
   p.c = bc.c;
   p.p0 = bc.p0;
+  p.shifting = ShiftingLaw::xu;  // eq. 30
   p.beta = bc.beta;
   p.gravity = {0, -bc.g};
   p.body_method = BodyMethod::immersed_boundary;
   p.ib_sweeps = bc.sweeps;
+  p.ib_marker_retraction_dx0 = 0;  // markers on the surface (the paper)
   const double dx = bc.dx, side = bc.side;
-  auto sim = std::make_unique<FluidSimulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
+  auto sim = std::make_unique<Simulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
   const int32_t wall = sim->add_wall({});
   sim->add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
   sim->add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
@@ -315,7 +317,7 @@ TEST_CASE("ib: the engine's marker-fluid lists are the brute-force pairs", "[ib]
   sim->prepare_step();
   const auto& ib = sim->immersed_boundary();
   const auto& st = sim->store();
-  const auto& f = sim->fields();
+  const auto& f = sim->core_fields();
   const double h = sim->support_radius();
   REQUIRE(ib.marker_count() == std::lround(2 * std::numbers::pi * bc.radius / bc.dx));
   int64_t pairs = 0;
@@ -439,22 +441,23 @@ class Stream {
     p.rho0 = 1000;
     p.mu = sc.mu;
     p.c = sc.c;
+    p.shifting = ShiftingLaw::xu;  // eq. 30
     p.beta = 0.02;
     p.body_method = BodyMethod::immersed_boundary;
     p.ib_sweeps = sc.sweeps;
-    p.ib_marker_retraction = sc.retraction * sc.dx;
-    p.ib_marker_spacing = sc.spacing * sc.dx;
-    sim_ = std::make_unique<FluidSimulation>(p, SearchDomain{0, sc.L, 0, sc.L, true, true});
+    p.ib_marker_retraction_dx0 = sc.retraction;
+    p.ib_marker_spacing_dx0 = sc.spacing;
+    sim_ = std::make_unique<Simulation>(p, SearchDomain{0, sc.L, 0, sc.L, true, true});
     sim_->add_body(std::make_shared<Circle>(sc.radius), 1000, BodyState{{0.5 * sc.L, 0.5 * sc.L}}, /*fixed=*/true);
     const auto n = std::lround(sc.L / sc.dx);
     for (long a = 0; a < n; ++a)
       for (long b = 0; b < n; ++b)
         sim_->add_fluid_particle({(double(a) + 0.5) * sc.dx, (double(b) + 0.5) * sc.dx}, {sc.U, 0});
   }
-  FluidSimulation& sim() { return *sim_; }
+  Simulation& sim() { return *sim_; }
   StreamResult measure() const {
     const auto& st = sim_->store();
-    const auto& f = sim_->fields();
+    const auto& f = sim_->core_fields();
     const kernels::WendlandQuintic w(sim_->support_radius());
     const auto surface = Circle(sc_.radius).surface(sc_.spacing * sc_.dx);
     const double L = sc_.L;
@@ -494,7 +497,7 @@ class Stream {
 
  private:
   StreamCase sc_;
-  std::unique_ptr<FluidSimulation> sim_;
+  std::unique_ptr<Simulation> sim_;
 };
 
 TEST_CASE("ib-explore: fixed body in a stream, slip against time", "[.ib-explore]") {

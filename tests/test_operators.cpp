@@ -765,7 +765,7 @@ TEST_CASE("operators: SIMD and scalar loops agree on 1e5 particles", "[operators
     pressure_second_derivatives(ctx, ts.b(), ts.bh(), {p, rho}, g, sa[0], sa[1], all, k);
     pressure_second_derivatives(ctx_p, ts.b(), ts.bh(), {p, rho}, g, sb[0], sb[1], all, k);
     for (int q = 0; q < 2; ++q) same_bits(sa[q], sb[q]);
-    // The first pass measuring eq. 29's dx_min on the way (FluidSimulation::step with the lists
+    // The first pass measuring eq. 29's dx_min on the way (Simulation::step with the lists
     // reused): the outputs keep their bits, and the SIMD loop's minimum is the dx_min pass's.
     Tensors tm(c);
     Field gm[4] = {c.field(), c.field(), c.field(), c.field()};

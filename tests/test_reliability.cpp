@@ -31,7 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/checkpoint.hpp"
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 
 extern char** environ;
 
@@ -479,14 +479,15 @@ namespace {
 
 // A small closed box with a heavy body falling under gravity: walls, body particles, bodies and
 // fluid all move, in about 1.6e3 particles.
-std::unique_ptr<FluidSimulation> small_case(double mu = 0.01) {
+std::unique_ptr<Simulation> small_case(double mu = 0.01) {
   const double dx = 2.5e-4, side = 0.01;
   FluidParameters p;
   p.dx0 = dx;
   p.mu = mu;
+  p.shifting = ShiftingLaw::xu;  // eq. 30
   p.beta = 0.02;
   p.gravity = {0, -9.81};
-  auto sim = std::make_unique<FluidSimulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
+  auto sim = std::make_unique<Simulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
   const int32_t wall = sim->add_wall({});
   sim->add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
   sim->add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
@@ -506,7 +507,7 @@ std::unique_ptr<FluidSimulation> small_case(double mu = 0.01) {
 }
 
 // Every state field's bytes (padding included) and every body's state.
-std::string state_bytes(const FluidSimulation& sim) {
+std::string state_bytes(const Simulation& sim) {
   CheckpointWriter w;
   sim.save_state(w);
   return w.bytes();
@@ -542,7 +543,7 @@ TEST_CASE("checkpoint: save_state / load_state continue a simulation bit-exactly
     auto other = small_case(0.02);
     const std::string before = state_bytes(*other);
     CheckpointReader again(saved.bytes(), "in memory");
-    REQUIRE_THROWS_WITH(other->load_state(again), Contains("mu = 0.01; this case has 0.02"));
+    REQUIRE_THROWS_WITH(other->load_state(again), Contains("fluid.mu_Pa_s = 0.01; this case has 0.02"));
     REQUIRE(state_bytes(*other) == before);
   }
   SECTION("a truncated payload is refused") {

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 #include "engine/npy_writer.hpp"
 #include "engine/run_driver.hpp"
 #include "engine/vtk_writer.hpp"
@@ -142,9 +142,10 @@ TEST_CASE("vtk: a run's particle and body files equal its .npy snapshots and bod
   p.rho0 = 1000;
   p.mu = 0.01;
   p.c = 1;
+  p.shifting = ShiftingLaw::xu;  // eq. 30
   p.beta = 0.02;
   p.gravity = {0, -9.81};
-  FluidSimulation sim(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
+  Simulation sim(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
   const int32_t wall = sim.add_wall({});
   sim.add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
   sim.add_wall_segment(wall, {0, side}, {side, side}, {0, -1});

@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 #include "engine/parallel.hpp"
 #include "engine/run_driver.hpp"
 
@@ -134,7 +134,7 @@ inline void add_shifting_options(CLI::App& app, ShiftingOptions& o) {
 
 inline void apply_shifting_options(const ShiftingOptions& o, FluidParameters& p) {
   if (o.law == "xu") {
-    p.shifting = ShiftingLaw::xu_eq30;
+    p.shifting = ShiftingLaw::xu;
   } else if (o.law == "fickian") {
     p.shifting = ShiftingLaw::fickian;
   } else {
@@ -177,8 +177,8 @@ inline void validate_common(const CLI::App& app, CommonOptions& o) {
 inline void apply_method(const CommonOptions& o, FluidParameters& p) {
   p.body_method = o.immersed_boundary() ? BodyMethod::immersed_boundary : BodyMethod::direct;
   p.ib_sweeps = o.ib_sweeps;
-  p.ib_marker_spacing = o.ib_marker_spacing * p.dx0;
-  p.ib_marker_retraction = o.ib_marker_retraction * p.dx0;
+  p.ib_marker_spacing_dx0 = o.ib_marker_spacing;
+  p.ib_marker_retraction_dx0 = o.ib_marker_retraction;
   p.neighbour_skin_dx0 = o.neighbour_skin;
 }
 
@@ -188,8 +188,8 @@ inline void record_method(const CommonOptions& o, const FluidParameters& p, nloh
   parameters["neighbour_skin_dx0"] = p.neighbour_skin_dx0;
   if (o.immersed_boundary()) {
     parameters["ib_sweeps"] = p.ib_sweeps;
-    parameters["ib_marker_spacing_m"] = p.ib_marker_spacing;
-    parameters["ib_marker_retraction_m"] = p.ib_marker_retraction;
+    parameters["ib_marker_spacing_m"] = p.ib_marker_spacing_dx0 * p.dx0;
+    parameters["ib_marker_retraction_m"] = p.ib_marker_retraction_dx0 * p.dx0;
   }
 }
 

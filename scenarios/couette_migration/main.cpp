@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 #include "engine/run_driver.hpp"
 #include "scenarios/common/scenario_cli.hpp"
 
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     scenario::record_method(common, p, parameters);
     prepare_output_folder(common.run, parameters);
     set_threads(common.threads);
-    FluidSimulation sim(p, SearchDomain{0, lx, -dx, height + dx, true, false});
+    Simulation sim(p, SearchDomain{0, lx, -dx, height + dx, true, false});
 
     // ---- walls: one layer each at y = 0 and y = H, sliding along themselves ----------------
     const int32_t bottom = sim.add_wall({{-wall_speed, 0}});

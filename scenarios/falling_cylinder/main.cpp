@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "engine/fluid_simulation.hpp"
+#include "engine/simulation.hpp"
 #include "engine/run_driver.hpp"
 #include "scenarios/common/scenario_cli.hpp"
 
@@ -79,19 +79,20 @@ int main(int argc, char** argv) {
     p.gravity = {0, -g};  // on the body only, as net weight (DESIGN 3.5)
     const double area = M_PI * radius * radius;
     const double net_weight = std::abs(rho_s - rho_f) * area * g;
-    p.contact = {contact_range_dx * dx, contact_weights * net_weight};
+    p.contact_range_dx0 = contact_range_dx;
+    p.contact_force_net_weights = contact_weights;
     nlohmann::json parameters{
         {"scenario", "falling_cylinder"}, {"method", common.method}, {"width_m", width},     {"height_m", height},
         {"radius_m", radius},             {"start_x_m", start_x},     {"start_y_m", start_y}, {"rho_f_kg_m3", rho_f},
         {"rho_s_kg_m3", rho_s},           {"mu_Pa_s", mu},            {"g_m_s2", g},          {"dx_m", dx},
         {"c_m_s", c},                     {"shifting", shifting.law}, {"beta", shifting.beta}, {"shifting_a", shifting.fickian_a},             {"alpha", alpha},
-        {"contact_range_m", p.contact.range}, {"contact_force_N_m", p.contact.force_scale},
+        {"contact_range_m", contact_range_dx * dx}, {"contact_force_N_m", contact_weights * net_weight},
         {"t_end_s", common.run.t_end},    {"output_interval_s", common.run.output_interval},
         {"snapshot_interval_s", common.run.snapshot_interval}, {"debug_dt_factor", common.debug_dt_factor}};
     scenario::record_method(common, p, parameters);
     prepare_output_folder(common.run, parameters);
     set_threads(common.threads);
-    FluidSimulation sim(p, SearchDomain{-dx, width + dx, -dx, height + dx, false, false});
+    Simulation sim(p, SearchDomain{-dx, width + dx, -dx, height + dx, false, false});
 
     // ---- walls: one layer of boundary particles on each side, corners on the horizontal walls --
     const int32_t wall = sim.add_wall({});

@@ -1,19 +1,27 @@
 #pragma once
-// The weakly compressible fluid solver with walls (DESIGN 3.4-3.6, 3.9, 3.10).
+// The fluid-solid solver: weakly compressible SPH with walls and rigid bodies (docs/method.md).
 //
-// One step (DESIGN 3.9): Morton sort and neighbour blocks at r^n, then two stages at fixed
-// positions (predictor from state n, corrector from state *), each running the fixed pipeline of
-// `pipeline_passes()`; then V^{n+1} = (V* + V**)/2, rho^{n+1} = (rho* + rho**)/2 (eqs. 26-27),
-// r^{n+1} = r^n + dt V^{n+1} (eq. 28) for fluid particles, and particle shifting (eq. 30).
+// One step (docs/method.md §10): neighbour lists valid at r^n (reused, or rebuilt with the Morton
+// sort), then two stages at fixed positions (predictor from state n, corrector from state *),
+// each running the passes of the stage pipeline in order (`pipeline_passes()`, §12) and then the
+// stage update; V^{n+1} = (V* + V**)/2, rho^{n+1} = (rho* + rho**)/2 (eqs. 26-27),
+// r^{n+1} = r^n + dt V^{n+1} (eq. 28) for fluid particles, particle shifting (§11), and the
+// bodies moved rigidly.
+//
+// The work is split by concern over these files:
+//   simulation.cpp          construction and building the case (particles, walls, bodies)
+//   stage_pipeline.cpp      the table of stage passes, the passes, the stage update
+//   time_stepping.cpp       a step: neighbour lists, dt (eq. 29), advection, blow-up check
+//   shifting_step.cpp       particle shifting after the advection
+//   simulation_state.cpp    the case identity and the state carried between steps (checkpoints)
 //
 // Walls are one layer of boundary particles with a prescribed velocity (walls that slide along
 // themselves, like the moving plates of Couette flow, keep their particles in place: the wall is
 // translation invariant) and a pressure from eq. 13.
 #include <array>
 #include <cstdint>
-#include <functional>
-#include <limits>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -21,6 +29,7 @@
 #include <vector>
 
 #include "engine/aligned.hpp"
+#include "engine/fluid_parameters.hpp"
 #include "engine/immersed_boundary.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
@@ -31,62 +40,18 @@
 
 namespace ibsph {
 
-// Which particle-shifting law runs after each step (section 3.9).
-enum class ShiftingLaw : uint8_t {
-  xu_eq30,  // the paper's eq. 30, coefficient beta
-  fickian,  // Lind et al. 2012 / Sun et al. 2017 (kernels/shifting.hpp), D = A (h/2) V_max dt
-};
-
-// The solid-boundary treatment of the bodies (DESIGN 1); channel walls are boundary particles
-// with eq. 13 in both.
-enum class BodyMethod : uint8_t {
-  direct,             // one layer of body particles, eq. 13, body force by eqs. 16-17
-  immersed_boundary,  // markers, fluid fills the body, forcing by eqs. 20-25, body force by eqs. 18-19
-};
-
-struct FluidParameters {
-  double dx0 = 0;                  // initial particle spacing [m]
-  double rho0 = 1000;              // reference density [kg/m^3]
-  double mu = 1e-3;                // dynamic viscosity [Pa s]
-  double c = 1;                    // speed of sound [m/s]
-  double p0 = 0;                   // background pressure in the EOS P - P0 = c^2 (rho - rho0) [Pa]
-  double alpha = 0.5;              // time-step factor of eq. 29
-  double beta = 0;                 // shifting coefficient of eq. 30 (0 = off)
-  ShiftingLaw shifting = ShiftingLaw::xu_eq30;
-  double fickian_a = 0;            // A of the Fickian law, D = A (h/2) V_max dt (0 = off)
-  Vec2 body_force{};               // uniform body force on the fluid [m/s^2]
-  double max_density_ratio = 0.5;  // blow-up guard: |rho / rho0 - 1| above this stops the run
-  double dt_factor = 1;            // debug: multiplies the eq. 29 time step (1 = the method's dt;
-                                   // > 1 lets a test force an instability)
-  Vec2 gravity{};                  // on bodies only, as net weight (M - rho0 A) g (DESIGN 3.5) [m/s^2]
-  ContactModel contact{};          // body-wall repulsion (range 0 = off)
-  kernels::RenormalisationParams renormalisation{};
-  BodyMethod body_method = BodyMethod::direct;
-  int ib_sweeps = 1;               // IB forcing sweeps per stage: 1 = the paper, more = multi-direct forcing
-  double ib_marker_spacing = 0;    // IB marker spacing on body surfaces [m] (0 = dx0)
-  // IB markers moved inward from the surface along its normal by this distance [m] (0 = on the
-  // surface, the paper). Beyond the paper: compensates the kernel-width thickening of the
-  // diffuse interface (Breugem 2012 retracts by about 0.3 grid spacings).
-  double ib_marker_retraction = 0;
-  // Skin of the neighbour lists, in units of dx0: pairs are listed out to the kernel support
-  // plus the skin, and the lists (with the Morton sort) are rebuilt only once some particle has
-  // moved half the skin since they were built, so that every pair inside the support is always
-  // listed (never stale). 0 rebuilds whenever anything moved. The default was measured on the
-  // falling-cylinder step (README, Speed).
-  double neighbour_skin_dx0 = 0.2;
-};
-
-struct WallMotion {
-  Vec2 velocity{};  // prescribed velocity of the wall's particles [m/s], constant in time
+// A wall: a set of boundary particles moving with one prescribed velocity.
+struct Wall {
+  Vec2 velocity{};  // [m/s], constant in time
 };
 
 // Totals over fluid particles (per unit depth).
 struct FluidMonitor {
   double time = 0;
-  double mass = 0;          // [kg/m]
-  Vec2 momentum{};          // [kg/s]
+  double mass = 0;            // [kg/m]
+  Vec2 momentum{};            // [kg/s]
   double kinetic_energy = 0;  // [J/m]
-  double max_speed = 0;     // [m/s]
+  double max_speed = 0;       // [m/s]
   double min_density = 0, max_density = 0;
 };
 
@@ -96,27 +61,31 @@ struct BlowUpError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The two stages of a step (eqs. 26-27).
+enum class Stage : uint8_t { predictor, corrector };
+
 class CheckpointWriter;
 class CheckpointReader;
 
-class FluidSimulation {
+class Simulation {
  public:
-  FluidSimulation(const FluidParameters& params, const SearchDomain& domain);
+  // Throws ParameterError (an std::invalid_argument) naming the case-file key of a bad parameter.
+  Simulation(const FluidParameters& params, const SearchDomain& domain);
 
   // ---- building the case (before the first step) ------------------------------------------
-  // Particles get volume dx0^2 and mass rho0 dx0^2 (DESIGN 3.11).
+  // Particles get volume dx0^2 and mass rho0 dx0^2 (docs/method.md §13).
   void add_fluid_particle(Vec2 position, Vec2 velocity = {}, double pressure = 0);
-  int32_t add_wall(const WallMotion& motion);
+  int32_t add_wall(const Wall& wall);
   void add_wall_particle(int32_t wall, Vec2 position, Vec2 outward_normal);
   // A straight wall from a to b (inclusive) with particles every dx0 and the given normal
   // (pointing into the fluid).
   void add_wall_segment(int32_t wall, Vec2 a, Vec2 b, Vec2 outward_normal);
 
   // A rigid body. Direct method: one layer of body particles on its surface at spacing about dx0
-  // (DESIGN 3.6, 3.11). Immersed boundary: markers at ib_marker_spacing (DESIGN 3.8); the caller
-  // fills the body with fluid. With `fixed` the body's motion is prescribed: it keeps the initial
-  // velocity and angular velocity (zero: held in place); its force and torque are still computed.
-  // Returns the body index.
+  // (§7, §13). Immersed boundary: markers at ib_marker_spacing_dx0, retracted by
+  // ib_marker_retraction_dx0 (§9); the caller fills the body with fluid. With `fixed` the body's
+  // motion is prescribed: it keeps the initial velocity and angular velocity (zero: held in
+  // place); its force and torque are still computed. Returns the body index.
   int32_t add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial,
                    bool fixed = false);
   // Planes the bodies are kept off by the contact force (the channel walls).
@@ -125,8 +94,8 @@ class FluidSimulation {
   [[nodiscard]] bool inside_any_body(Vec2 p, double margin) const;
 
   // ---- running ------------------------------------------------------------------------------
-  void step();                          // one predictor-corrector step
-  void run_until(double t_end);         // steps until time() >= t_end (last step not shortened)
+  void step();                   // one predictor-corrector step
+  void run_until(double t_end);  // steps until time() >= t_end (last step not shortened)
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] double last_dt() const { return dt_; }
   // eq. 29's dx_min for the step prepared last: the smallest pair distance inside the support.
@@ -135,12 +104,13 @@ class FluidSimulation {
   [[nodiscard]] FluidMonitor monitor() const;
 
   // ---- checkpoints ---------------------------------------------------------------------------
-  // Appends everything carried from one step to the next: the parameters, walls and domain (to
-  // refuse a checkpoint of another case), every `state` field of the particle store in its current
-  // order (padding included; a field registered later is included automatically), the bodies'
-  // state, state at t^n, accelerations (the lagged ones eq. 13 uses), force, torque and contact
-  // force, and time, step count, last dt, smallest pair distance and whether a step was prepared.
-  // Scratch fields are recomputed inside a step before they are read and are not saved.
+  // Appends everything carried from one step to the next: the case identity (parameters, domain,
+  // walls, contact planes, bodies: to refuse a checkpoint of another case), every `state` field of
+  // the particle store in its current order (padding included; a field registered later is
+  // included automatically), the bodies' state, state at t^n, accelerations (the lagged ones eq.
+  // 13 uses), force, torque and contact force, and time, step count, last dt, smallest pair
+  // distance and whether a step was prepared. Scratch fields are recomputed inside a step before
+  // they are read and are not saved.
   void save_state(CheckpointWriter& out) const;
   // Restores what save_state wrote into a simulation built the same way (same parameters, same
   // particles, walls and bodies added in the same order). Throws CheckpointError naming the first
@@ -148,7 +118,7 @@ class FluidSimulation {
   void load_state(CheckpointReader& in);
 
   // ---- the pipeline, pass by pass (for the bench suite) -------------------------------------
-  // Names of the passes of one stage, in order (DESIGN 3.10).
+  // Names of the passes of one stage, in order (§12): the names of the pipeline table.
   static std::vector<std::string_view> pipeline_passes();
   // Start of a step: the neighbour lists (reused, or rebuilt with the Morton sort when a
   // particle has moved half the skin since the last build), the IB pair lists, dt.
@@ -157,28 +127,39 @@ class FluidSimulation {
   void invalidate_neighbour_lists() { force_rebuild_ = true; }
   // Neighbour-list builds so far (each with a Morton sort), for the bench and the progress line.
   [[nodiscard]] int64_t neighbour_builds() const { return neighbour_builds_; }
-  // One pass of a stage on the current state, or "shifting_displacements" (dr only, not applied).
+  // One pass of the stage pipeline on the current state, or "shifting_displacements" (the
+  // shifting's dr only, not applied).
   void run_pass(std::string_view name);
 
   // ---- state --------------------------------------------------------------------------------
   [[nodiscard]] ParticleStore& store() { return store_; }
   [[nodiscard]] const ParticleStore& store() const { return store_; }
-  [[nodiscard]] const CoreFields& fields() const { return f_; }
+  [[nodiscard]] const CoreFields& core_fields() const { return core_; }
   [[nodiscard]] const FluidParameters& parameters() const { return params_; }
+  [[nodiscard]] const SearchDomain& domain() const { return domain_; }
   [[nodiscard]] const NeighbourSearch& search() const { return search_; }
   [[nodiscard]] int32_t fluid_count() const;
+  [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
   [[nodiscard]] const std::vector<RigidBody>& bodies() const { return bodies_; }
   [[nodiscard]] double support_radius() const { return kernel_.h; }
   // Immersed boundary: the markers and pair lists of the current step, and the forcing totals of
-  // the predictor (0) and corrector (1) stages of the last step.
+  // the predictor and corrector stages of the last step.
   [[nodiscard]] const ImmersedBoundary& immersed_boundary() const { return ib_; }
   [[nodiscard]] ImmersedBoundary& immersed_boundary() { return ib_; }
   [[nodiscard]] const std::array<IbStageTotals, 2>& ib_stage_totals() const { return ib_totals_; }
 
  private:
+  // ---- building (simulation.cpp) ----
   // A new particle with mass rho0 dx0^2 and density from the EOS; returns its index.
   int32_t append_particle(ParticleKind kind, int32_t owner, Vec2 position, Vec2 velocity, double pressure);
-  void stage(int which);  // 0 = predictor, 1 = corrector
+
+  // ---- the stage pipeline (stage_pipeline.cpp) ----
+  struct Pass {
+    std::string_view name;
+    void (Simulation::*run)();
+  };
+  static std::span<const Pass> stage_pipeline();  // the passes of a stage, in order
+  void run_stage(Stage stage);                    // the pipeline, then the stage update
   void pass_boundary_kinematics();
   void pass_volumes();
   void pass_renormalised_velocity_derivatives();
@@ -189,68 +170,79 @@ class FluidSimulation {
   void pass_immersed_boundary();
   void pass_body_forces();
   void direct_body_forces();
-  void stage_update(int which);
-  void advect_and_shift();
-  [[nodiscard]] bool shifting_enabled(double vmax2) const;
-  bool shifting_displacements(double vmax2);
-  // Lists (and the IB pairs) for the step; true if they were built here. Leaves dt alone.
-  bool prepare_lists();
-  // dt (eq. 29) from the listing's dx_min (just built) or from a pass over the lists.
-  void compute_time_step(bool lists_just_built);
-  [[nodiscard]] double max_speed_squared() const;  // eq. 29's V_max^2 at the start of a step
-  void set_time_step(double min_pair_distance, double vmax2);  // eq. 29 (dx_min infinity: no pair)
-  // Rebuilds the neighbour lists (Morton sort included) unless they cover the current positions:
-  // no particle has moved more than half the skin since the last build. True if it rebuilt.
-  bool refresh_neighbour_lists();
-  [[nodiscard]] double max_displacement_since_build() const;
-  void check_state() const;
-  // Named numbers that identify the case (parameters, domain, walls, bodies) for checkpoints.
-  [[nodiscard]] std::vector<std::pair<std::string, double>> describe_case() const;
+  void update_stage(Stage stage);
   [[nodiscard]] kernels::PairContext pair_context() const;
   // pair_context() with PairContext::records packed from q (the record field of the pass it is
   // for: v_x, P or the kind), into pair_records_.
   template <class Q>
   [[nodiscard]] kernels::PairContext pair_context_with_records(std::span<Q> q);
 
+  // ---- a step (time_stepping.cpp) ----
+  // Lists (and the IB pairs) for the step; true if they were built here. Leaves dt alone.
+  bool prepare_lists();
+  // Rebuilds the neighbour lists (Morton sort included) unless they cover the current positions:
+  // no particle has moved more than half the skin since the last build. True if it rebuilt.
+  bool refresh_neighbour_lists();
+  [[nodiscard]] double max_displacement_since_build() const;
+  // dt (eq. 29) from the listing's dx_min (just built) or from a pass over the lists.
+  void compute_time_step(bool lists_just_built);
+  [[nodiscard]] double max_speed_squared() const;  // eq. 29's V_max^2 at the start of a step
+  void set_time_step(double min_pair_distance, double vmax2);  // eq. 29 (dx_min infinity: no pair)
+  // r^{n+1} = r^n + dt V^{n+1} for the fluid (eq. 28); returns V_max^2 over the fluid.
+  double advect_fluid();
+  // Bodies to X^{n+1}, their particles with them, everything wrapped into periodic boxes.
+  void move_bodies_and_wrap();
+  void check_state() const;
+
+  // ---- shifting (shifting_step.cpp) ----
+  [[nodiscard]] bool shifting_enabled(double vmax2) const;
+  // The displacements dr at r^{n+1} into shift_x_, shift_y_; false (nothing computed) when off.
+  bool shifting_displacements(double vmax2);
+  void shift_fluid(double vmax2);  // lists refreshed for r^{n+1}, dr computed and applied
+
+  // ---- case identity (simulation_state.cpp) ----
+  // Named numbers that identify the case (parameters, domain, walls, bodies) for checkpoints.
+  [[nodiscard]] std::vector<std::pair<std::string, double>> describe_case() const;
+
   FluidParameters params_;
   SearchDomain domain_;
   kernels::WendlandQuintic kernel_;
   ParticleStore store_;
-  CoreFields f_;
+  CoreFields core_;
   NeighbourSearch search_;
-  std::vector<WallMotion> walls_;
+  std::vector<Wall> walls_;
   std::vector<RigidBody> bodies_;
   std::vector<ContactPlane> contact_planes_;
-  FieldId<double> ref_x_, ref_y_, ref_nx_, ref_ny_;     // body particles: body-frame position and normal
-  FieldId<double> built_x_, built_y_;                   // positions at the last neighbour-list build
+  FieldId<double> ref_x_, ref_y_, ref_nx_, ref_ny_;  // body particles: body-frame position and normal
+  FieldId<double> built_x_, built_y_;                // positions at the last neighbour-list build
 
   // Scratch fields (recomputed inside a step).
   FieldId<double> volume_, bxx_, bxy_, byy_, bhxx_, bhxy_, bhyy_;
   FieldId<uint8_t> renorm_flags_;
-  FieldId<double> dvx_dx_, dvx_dy_, dvy_dx_, dvy_dy_;   // <grad V>, (grad V)_ab = d V_b / d x_a
-  FieldId<double> lap_vx_, lap_vy_;                     // <lap V>
-  FieldId<double> gx_, gy_;                             // G = <grad P / rho>
-  FieldId<double> div_grad_p_, div_g_;                  // eqs. 10 and 9
-  FieldId<double> ax_, ay_, drho_dt_;                   // rates
-  FieldId<double> vx_n_, vy_n_, rho_n_;                 // state n kept through the stages
-  FieldId<double> bax_, bay_;                           // boundary particle acceleration
-  FieldId<double> p_lagged_;                            // p before the boundary-pressure pass (eq. 13)
-  FieldId<double> shift_x_, shift_y_;                   // eq. 30 displacement
-  aligned_vector<double> pair_records_;                 // (x, y, omega, q) per particle, see pair_context_with_records
+  FieldId<double> dvx_dx_, dvx_dy_, dvy_dx_, dvy_dy_;  // <grad V>, (grad V)_ab = d V_b / d x_a
+  FieldId<double> lap_vx_, lap_vy_;                    // <lap V>
+  FieldId<double> gx_, gy_;                            // G = <grad P / rho>
+  FieldId<double> div_grad_p_, div_g_;                 // eqs. 10 and 9
+  FieldId<double> ax_, ay_, drho_dt_;                  // rates
+  FieldId<double> vx_n_, vy_n_, rho_n_;                // state n kept through the stages
+  FieldId<double> bax_, bay_;                          // boundary particle acceleration
+  FieldId<double> p_lagged_;                           // p before the boundary-pressure pass (eq. 13)
+  FieldId<double> shift_x_, shift_y_;                  // shifting displacement
+  aligned_vector<double> pair_records_;                // (x, y, omega, q) per particle, see pair_context_with_records
 
   // Carried from one step to the next, like the state fields and the bodies: whatever is added
   // here must be saved and restored by save_state / load_state.
   ImmersedBoundary ib_;
   std::array<IbStageTotals, 2> ib_totals_{};
   std::vector<IbTarget> ib_targets_;
-  int stage_ = 0;  // the stage being run: 0 predictor, 1 corrector
+  Stage current_stage_ = Stage::predictor;
 
   double time_ = 0;
   double dt_ = 0;
   double min_pair_distance_ = 0;
   int64_t steps_ = 0;
   bool prepared_ = false;
-  bool dt_pending_ = false;  // step(): dt comes from the predictor's first pair pass
+  bool dt_pending_ = false;   // step(): dt comes from the predictor's first pair pass
   double pending_vmax2_ = 0;  // V_max^2 for it, taken before the boundary kinematics
   // lists_current_: search_ holds the lists of built_x_, built_y_ (false before the first build
   // and after load_state, which restores built_x_, built_y_; the next step lists from them

@@ -1,0 +1,238 @@
+// A step: the neighbour lists, the time step (eq. 29), the two stages, the advection (eq. 28),
+// the bodies' motion and the blow-up check.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "engine/parallel.hpp"
+#include "engine/simulation.hpp"
+#include "kernels/pair_distance.hpp"
+
+namespace ibsph {
+
+namespace {
+
+bool is_fluid(uint8_t kind) { return kind == static_cast<uint8_t>(ParticleKind::fluid); }
+
+}  // namespace
+
+void Simulation::prepare_step() {
+  const bool built_here = prepare_lists();
+  compute_time_step(built_here);
+}
+
+bool Simulation::prepare_lists() {
+  const bool built_here = refresh_neighbour_lists();
+  if (!ib_.empty()) {  // marker-fluid pairs at r^n, held through both stages (DESIGN 3.9)
+    ib_.build(search_, store_[core_.x], store_[core_.y], store_[core_.kind], store_.size(), bodies_, kernel_);
+  }
+  prepared_ = true;
+  dt_pending_ = false;
+  return built_here;
+}
+
+double Simulation::max_displacement_since_build() const {
+  const auto x = store_[core_.x], y = store_[core_.y], x0 = store_[built_x_], y0 = store_[built_y_];
+  const auto box = search_.periodic_box();
+  // Minimum image: a particle wrapped across a periodic side has not moved a period.
+  const double d2 = parallel_max(store_.size(), 0.0, [&](int32_t i) {
+    double dx = x[i] - x0[i], dy = y[i] - y0[i];
+    box.minimum_image(dx, dy);
+    return dx * dx + dy * dy;
+  });
+  return std::sqrt(d2);  // NaN if a position is NaN
+}
+
+bool Simulation::refresh_neighbour_lists() {
+  // A pair inside the support now was closer than support + skin at the build if neither
+  // particle has moved more than half the skin since: the lists still hold every such pair.
+  const double half_skin = 0.5 * params_.neighbour_skin_dx0 * params_.dx0;
+  if (!force_rebuild_ && lists_ever_built_) {
+    if (!lists_current_) {  // after load_state: the lists of the stored build, in the stored order
+      search_.build(store_, built_x_, built_y_);
+      lists_current_ = true;
+    }
+    if (max_displacement_since_build() <= half_skin) return false;
+  }
+  search_.sort_and_build(store_, core_.x, core_.y);
+  const int32_t n = store_.size();
+  const auto x = store_[core_.x], y = store_[core_.y];
+  auto x0 = store_[built_x_], y0 = store_[built_y_];
+  std::copy(x.begin(), x.begin() + n, x0.begin());
+  std::copy(y.begin(), y.begin() + n, y0.begin());
+  lists_current_ = lists_ever_built_ = true;
+  force_rebuild_ = false;
+  ++neighbour_builds_;
+  return true;
+}
+
+void Simulation::compute_time_step(bool lists_just_built) {
+  // eq. 29's dx_min: the smallest distance over the pairs inside the support. The listing
+  // measures it when it has just run at these positions (its pairs reach support + skin, so
+  // one beyond the support means there is none inside); otherwise a pass over the lists does
+  // (in step(), the predictor's first pair pass instead: pass_renormalised_velocity_derivatives).
+  if (lists_just_built) {
+    const double dmin = search_.min_pair_distance();
+    set_time_step(dmin < kernel_.h ? dmin : std::numeric_limits<double>::infinity(), max_speed_squared());
+    return;
+  }
+  const auto nb = search_.blocks();
+  const auto box = search_.periodic_box();
+  const auto x = store_[core_.x], y = store_[core_.y];
+  const double r2 = min_over_block_ranges(nb.n_blocks(), [&](kernels::BlockRange range) {
+    return kernels::min_pair_distance_squared(nb, box, x, y, kernel_.h, range);
+  });
+  set_time_step(std::sqrt(r2), max_speed_squared());
+}
+
+double Simulation::max_speed_squared() const {
+  // V_max over every particle (fluid, walls, bodies) at the start of the step, before the
+  // boundary kinematics set the wall and body particles' stage velocities; the same bits on any
+  // thread count.
+  const auto vx = store_[core_.vx];
+  const auto vy = store_[core_.vy];
+  double vmax2 = parallel_max(store_.size(), 0.0, [&](int32_t i) { return vx[i] * vx[i] + vy[i] * vy[i]; });
+  for (const auto& b : bodies_) {  // bodies too (DESIGN 3.11): with the IB method they have no particles
+    const double v = norm(b.state.velocity) + std::abs(b.state.angular_velocity) * b.shape->bounding_radius();
+    vmax2 = std::max(vmax2, v * v);
+  }
+  return vmax2;
+}
+
+void Simulation::set_time_step(double dmin, double vmax2) {
+  if (!std::isfinite(dmin)) dmin = params_.dx0;  // no pairs at all: a lone particle
+  min_pair_distance_ = dmin;
+  const double umax = params_.c + std::sqrt(vmax2);
+  double dt = dmin / umax;  // eq. 29, acoustic limit
+  if (params_.mu > 0) dt = std::min(dt, params_.rho0 * dmin * dmin / params_.mu);  // viscous limit
+  dt_ = params_.alpha * dt * params_.dt_factor;  // dt_factor: debug, 1 unless forced
+}
+
+
+double Simulation::advect_fluid() {
+  const int32_t n = store_.size();
+  const double dt = dt_;
+  const auto kind = store_[core_.kind];
+  auto x = store_[core_.x], y = store_[core_.y];
+  const auto vx = store_[core_.vx], vy = store_[core_.vy];
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
+  for (int32_t i = 0; i < n; ++i) {
+    if (!is_fluid(kind[i])) continue;
+    x[i] += dt * vx[i];  // eq. 28
+    y[i] += dt * vy[i];
+  }
+  // V_max over fluid particles, the same bits on any thread count (NaN if a velocity is NaN).
+  return parallel_max(n, 0.0, [&](int32_t i) { return is_fluid(kind[i]) ? vx[i] * vx[i] + vy[i] * vy[i] : 0.0; });
+}
+
+void Simulation::move_bodies_and_wrap() {
+  const int32_t n = store_.size();
+  const double dt = dt_;
+  const auto box = search_.periodic_box();
+  // Bodies: X^{n+1} = X^n + dt V^{n+1}, theta likewise; their particles follow rigidly.
+  for (auto& b : bodies_) {
+    b.state.position += dt * b.state.velocity;
+    b.state.angle += dt * b.state.angular_velocity;
+    if (box.lx > 0) b.state.position.x -= box.lx * std::floor((b.state.position.x - domain_.x_min) * box.inv_lx);
+    if (box.ly > 0) b.state.position.y -= box.ly * std::floor((b.state.position.y - domain_.y_min) * box.inv_ly);
+  }
+  const auto kind = store_[core_.kind];
+  auto x = store_[core_.x], y = store_[core_.y];
+  const auto wrap = [&](int32_t i) {
+    if (box.lx > 0) x[i] -= box.lx * std::floor((x[i] - domain_.x_min) * box.inv_lx);
+    if (box.ly > 0) y[i] -= box.ly * std::floor((y[i] - domain_.y_min) * box.inv_ly);
+  };
+  const auto owner = store_[core_.owner];
+  const auto rx = store_[ref_x_], ry = store_[ref_y_], rnx = store_[ref_nx_], rny = store_[ref_ny_];
+  auto nx = store_[core_.nx], ny = store_[core_.ny];
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
+  for (int32_t i = 0; i < n; ++i) {
+    if (kind[i] == static_cast<uint8_t>(ParticleKind::body)) {
+      const auto& b = bodies_[std::size_t(owner[i])];
+      const Vec2 p = b.to_world({rx[i], ry[i]});
+      const Vec2 normal = rotate({rnx[i], rny[i]}, b.state.angle);
+      x[i] = p.x;
+      y[i] = p.y;
+      nx[i] = normal.x;
+      ny[i] = normal.y;
+    }
+    if (is_fluid(kind[i]) || kind[i] == static_cast<uint8_t>(ParticleKind::body)) wrap(i);
+  }
+}
+
+void Simulation::check_state() const {
+  const int32_t n = store_.size();
+  const auto kind = store_[core_.kind];
+  const auto x = store_[core_.x], y = store_[core_.y], vx = store_[core_.vx], vy = store_[core_.vy], rho = store_[core_.rho];
+  const auto id = store_[core_.id];
+  const double bound = params_.max_density_ratio;
+  const auto finite = [&](int32_t i) {
+    return std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(vx[i]) && std::isfinite(vy[i]) &&
+           std::isfinite(rho[i]);
+  };
+  const auto ratio = [&](int32_t i) { return std::abs(rho[i] / params_.rho0 - 1.0); };
+  // The first bad particle (the lowest index, on any thread count) is the one reported.
+  int32_t first_bad = n;
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (n >= min_particles_per_parallel_loop)
+  for (int32_t i = 0; i < n; ++i) {
+    if (!finite(i) || ratio(i) > bound) first_bad = std::min(first_bad, i);
+  }
+  if (first_bad == n) return;
+  const int32_t i = first_bad;
+  std::ostringstream msg;
+  msg << "blow-up at step " << steps_ << ", t = " << time_ << " s: particle id " << id[i] << " ("
+      << (is_fluid(kind[i]) ? "fluid" : "boundary") << ") at (" << x[i] << ", " << y[i] << ") m has v = (" << vx[i]
+      << ", " << vy[i] << ") m/s, rho = " << rho[i] << " kg/m^3";
+  if (finite(i)) msg << " (|rho/rho0 - 1| = " << ratio(i) << " > " << bound << ")";
+  throw BlowUpError(msg.str());
+}
+
+void Simulation::step() {
+  // prepare_step(), except that with the lists reused dt is set in the predictor's first pair
+  // pass (the same dx_min, one pass over the lists fewer).
+  const bool built_here = prepare_lists();
+  if (built_here) {
+    compute_time_step(true);
+  } else {
+    pending_vmax2_ = max_speed_squared();  // now: the boundary kinematics change the velocities
+    dt_pending_ = true;
+  }
+  run_stage(Stage::predictor);
+  run_stage(Stage::corrector);
+  shift_fluid(advect_fluid());
+  move_bodies_and_wrap();
+  time_ += dt_;
+  ++steps_;
+  check_state();
+}
+
+void Simulation::run_until(double t_end) {
+  while (time_ < t_end) step();
+}
+
+FluidMonitor Simulation::monitor() const {
+  FluidMonitor m;
+  m.time = time_;
+  m.min_density = std::numeric_limits<double>::infinity();
+  m.max_density = -std::numeric_limits<double>::infinity();
+  const int32_t n = store_.size();
+  const auto kind = store_[core_.kind];
+  const auto mass = store_[core_.mass], vx = store_[core_.vx], vy = store_[core_.vy], rho = store_[core_.rho];
+  // Serial, in particle order: the same sums on any thread count.
+  for (int32_t i = 0; i < n; ++i) {
+    if (!is_fluid(kind[i])) continue;
+    m.mass += mass[i];
+    m.momentum.x += mass[i] * vx[i];
+    m.momentum.y += mass[i] * vy[i];
+    const double v2 = vx[i] * vx[i] + vy[i] * vy[i];
+    m.kinetic_energy += 0.5 * mass[i] * v2;
+    m.max_speed = std::max(m.max_speed, std::sqrt(v2));
+    m.min_density = std::min(m.min_density, rho[i]);
+    m.max_density = std::max(m.max_density, rho[i]);
+  }
+  return m;
+}
+
+
+}  // namespace ibsph
