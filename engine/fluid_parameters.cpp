@@ -19,14 +19,19 @@ const std::vector<Parameter<FluidParameters>>& fluid_parameter_table() {
   using kernels::RenormalisationParams;
   static const std::vector<Parameter<P>> table{
       parameter<P, &P::rho0>("fluid.density_kg_m3", "kg/m^3", positive, "reference density rho0 of the fluid (eq. 3)"),
-      parameter<P, &P::mu>("fluid.mu_Pa_s", "Pa s", non_negative,
-                           "dynamic viscosity mu (or give fluid.nu_m2_s, the kinematic one)"),
-      parameter<P, &P::c>("fluid.sound_speed_m_s", "m/s", positive, "speed of sound c of the equation of state (eq. 3)"),
+      parameter<P, &P::mu>("fluid.mu_Pa_s", "Pa s", positive,
+                           "dynamic viscosity mu (or give fluid.nu_m2_s, the kinematic one)", true),
+      parameter<P, &P::c>("fluid.sound_speed_m_s", "m/s", positive,
+                          "speed of sound c of the equation of state (eq. 3); about 10 times the largest flow speed",
+                          true),
       parameter<P, &P::p0>("fluid.background_pressure_Pa", "Pa", finite,
                            "background pressure P0 of the equation of state (eq. 3)"),
       parameter<P, &P::body_force>("fluid.body_force_m_s2", "m/s^2", finite,
                                    "uniform body force per unit mass on the fluid (drives a channel flow)"),
-      parameter<P, &P::dx0>("numerics.dx0_m", "m", positive, "initial particle spacing dx0", true),
+      parameter<P, &P::dx0>("numerics.dx0_m", "m", positive,
+                            "initial particle spacing dx0; the default is the falling cylinder's validated "
+                            "resolution, 12.5 spacings per radius",
+                            false, "smallest body radius / 12.5; without bodies, the domain's shortest side / 50"),
       parameter<P, &P::alpha>("numerics.time_step_factor", "", open_interval(0, 1), "factor alpha of the time step, eq. 29"),
       parameter<P, &P::shifting>("numerics.shifting.law", "", finite,
                                  "particle shifting after each step: fickian (Lind/Sun, continuous at the support edge), "

@@ -420,4 +420,27 @@ kernels::NeighbourBlocksView NeighbourSearch::blocks() const {
                                       std::span<const int32_t>(neighbour_.data(), neighbour_.size()), n_particles_};
 }
 
+NeighbourSearch::ClosestPair NeighbourSearch::closest_pair(std::span<const double> x, std::span<const double> y) const {
+  ClosestPair best;
+  double best_r2 = std::numeric_limits<double>::infinity();
+  const auto nb = blocks();
+  for (int32_t b = 0; b < nb.n_blocks(); ++b) {
+    for (int64_t k = 0; k < nb.rows(b); ++k) {
+      const int32_t* row = nb.row(b, k);
+      for (int32_t lane = 0; lane < kernels::block_lanes; ++lane) {
+        const int32_t i = b * kernels::block_lanes + lane, j = row[lane];
+        if (i >= nb.n_particles || j == i || j < i) continue;
+        double dx = x[std::size_t(i)] - x[std::size_t(j)], dy = y[std::size_t(i)] - y[std::size_t(j)];
+        box_.minimum_image(dx, dy);
+        const double r2 = dx * dx + dy * dy;
+        if (r2 < best_r2) {
+          best_r2 = r2;
+          best = {i, j, std::sqrt(r2)};
+        }
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace ibsph

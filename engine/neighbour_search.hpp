@@ -62,6 +62,14 @@ class NeighbourSearch {
   [[nodiscard]] int64_t pairs() const { return pairs_; }
   // Smallest |r_ij| over the listed pairs (infinity without pairs), for the time step (eq. 29).
   [[nodiscard]] double min_pair_distance() const { return min_pair_distance_; }
+  // The listed pair i < j with the smallest distance at positions x, y (minimum image), found by a
+  // scalar scan of the lists: for messages (coincident particles, a vanishing time step), not for
+  // stepping. i = j = -1 when nothing is listed.
+  struct ClosestPair {
+    int32_t i = -1, j = -1;
+    double distance = 0;
+  };
+  [[nodiscard]] ClosestPair closest_pair(std::span<const double> x, std::span<const double> y) const;
 
  private:
   static constexpr int32_t sub_cells_per_cell = 16;

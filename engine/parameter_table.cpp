@@ -1,5 +1,6 @@
 #include "engine/parameter_table.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace ibsph {
@@ -91,6 +92,54 @@ void set_dotted(json& object, std::string_view dotted_key, json value) {
     at = &(*at)[part];
     dotted_key.remove_prefix(dot + 1);
   }
+}
+
+namespace {
+
+void write_pretty(const json& v, int indent, std::string& out) {
+  const std::string pad(std::size_t(indent), ' '), inner(std::size_t(indent + 2), ' ');
+  if (v.is_object()) {
+    if (v.empty()) {
+      out += "{}";
+      return;
+    }
+    out += "{\n";
+    bool first = true;
+    for (const auto& [key, value] : v.items()) {
+      if (!first) out += ",\n";
+      first = false;
+      out += inner + json(key).dump() + ": ";
+      write_pretty(value, indent + 2, out);
+    }
+    out += "\n" + pad + "}";
+    return;
+  }
+  if (v.is_array()) {
+    const bool flat = std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_primitive(); });
+    if (flat) {
+      out += "[";
+      for (std::size_t k = 0; k < v.size(); ++k) out += (k ? ", " : "") + v[k].dump();
+      out += "]";
+      return;
+    }
+    out += "[\n";
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      out += inner;
+      write_pretty(v[k], indent + 2, out);
+      out += k + 1 < v.size() ? ",\n" : "\n";
+    }
+    out += pad + "]";
+    return;
+  }
+  out += v.dump();
+}
+
+}  // namespace
+
+std::string pretty_json(const json& value) {
+  std::string out;
+  write_pretty(value, 0, out);
+  return out + "\n";
 }
 
 }  // namespace ibsph

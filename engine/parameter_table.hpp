@@ -25,7 +25,9 @@
 
 namespace ibsph {
 
-using nlohmann::json;
+// Case files keep their keys in the order written (a case reads top to bottom), and so does what
+// the engine writes.
+using json = nlohmann::ordered_json;
 
 // A value that breaks a rule, named by the path of its key in the case ("bodies[0].density_kg_m3",
 // "numerics.dx0_m"). `value` is the value as text, `rule` what it must satisfy.
@@ -88,6 +90,7 @@ struct Parameter {
   Rule rule;               // for numbers; each component of a vec2
   bool required = false;   // no default: the case must give it
   std::string_view doc;    // what it is, one line
+  std::string_view default_note;  // when the default is derived rather than a value: how
   json (*get)(const S&) = nullptr;
   void (*set)(S&, const json&) = nullptr;  // the value already checked by check_value()
   std::span<const std::string_view> choices{};  // ValueType::choice: the allowed names
@@ -96,9 +99,19 @@ struct Parameter {
   [[nodiscard]] json default_value() const { return get(S{}); }
 };
 
-// Empty if `v` has the parameter's type and satisfies its rule; otherwise the rule it breaks.
+// What is wrong with a value: the rule it breaks (empty: nothing), and for a pair the component
+// at fault (0 or 1; -1: the value as a whole).
+struct Violation {
+  std::string rule;
+  int component = -1;
+  explicit operator bool() const { return !rule.empty(); }
+};
+// Whether `v` has the parameter's type and satisfies its rule.
 template <class S>
-std::string check_value(const Parameter<S>& p, const json& v);
+Violation check_value(const Parameter<S>& p, const json& v);
+// Throws ParameterError for `v` at `path` (a pair's component as path[k]) if it breaks the row.
+template <class S>
+void require_valid(const Parameter<S>& p, const json& v, const std::string& path);
 
 // ---- building rows ------------------------------------------------------------------------------
 
@@ -160,9 +173,10 @@ void from_json(const json& j, T& out) {
 // A row for the member s.*Members... of S. Example:
 //   parameter<FluidParameters, &FluidParameters::rho0>("fluid.density_kg_m3", "kg/m^3", positive,
 //                                                     "reference density of the fluid")
+// `required`: a case file must give it (the C++ default stays for API users).
 template <class S, auto... Members>
 Parameter<S> parameter(std::string_view key, std::string_view unit, Rule rule, std::string_view doc,
-                       bool required = false) {
+                       bool required = false, std::string_view default_note = {}) {
   using T = std::remove_cvref_t<decltype(member_of<Members...>(std::declval<S&>()))>;
   Parameter<S> p;
   p.key = key;
@@ -171,6 +185,7 @@ Parameter<S> parameter(std::string_view key, std::string_view unit, Rule rule, s
   p.rule = rule;
   p.required = required;
   p.doc = doc;
+  p.default_note = default_note;
   p.get = [](const S& s) -> json { return detail::to_json(member_of<Members...>(s)); };
   p.set = [](S& s, const json& j) { detail::from_json(j, member_of<Members...>(s)); };
   if constexpr (std::is_enum_v<T>) p.choices = choice_names(T{});
@@ -184,15 +199,14 @@ const json* find_dotted(const json& object, std::string_view dotted_key);
 // Sets the value at a dotted key, creating the objects on the way.
 void set_dotted(json& object, std::string_view dotted_key, json value);
 
+// JSON text indented by two spaces, with arrays of numbers, names and booleans on one line
+// ("position_m": [0.01, 0.04]), for case files and run.json that people read.
+std::string pretty_json(const json& value);
+
 // Throws ParameterError (path = prefix + key) for the first member of `s` that breaks its rule.
 template <class S>
 void validate(const std::vector<Parameter<S>>& table, const S& s, std::string_view prefix = "") {
-  for (const auto& p : table) {
-    const json v = p.get(s);
-    if (const std::string broken = check_value(p, v); !broken.empty()) {
-      throw ParameterError(std::string(prefix) + std::string(p.key), format_value(v), broken);
-    }
-  }
+  for (const auto& p : table) require_valid(p, p.get(s), std::string(prefix) + std::string(p.key));
 }
 
 // Every member as a (dotted key, value) pair in table order, numbers as they are, booleans as
@@ -215,37 +229,48 @@ json to_json(const std::vector<Parameter<S>>& table, const S& s) {
 std::string check_number(ValueType type, const Rule& rule, const json& v);
 
 template <class S>
-std::string check_value(const Parameter<S>& p, const json& v) {
+Violation check_value(const Parameter<S>& p, const json& v) {
   switch (p.type) {
     case ValueType::boolean:
-      return v.is_boolean() ? "" : "must be true or false";
+      return {v.is_boolean() ? "" : "must be true or false"};
+    case ValueType::text:
+      return {v.is_string() ? "" : "must be a string"};
     case ValueType::choice: {
       std::string list;
       for (const auto& c : p.choices) list += (list.empty() ? "" : ", ") + std::string(c);
-      if (!v.is_string()) return "must be one of " + list;
+      if (!v.is_string()) return {"must be one of " + list};
       for (const auto& c : p.choices)
-        if (v.get<std::string>() == c) return "";
-      return "unknown value; must be one of " + list;
+        if (v.get<std::string>() == c) return {};
+      return {"unknown value; must be one of " + list};
     }
-    case ValueType::text:
-      return v.is_string() ? "" : "must be a string";
     case ValueType::vec2:
     case ValueType::interval: {
       const bool vec = p.type == ValueType::vec2;
       if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
-        return vec ? "must be a pair of numbers [x, y]" : "must be a pair of numbers [min, max]";
+        return {vec ? "must be a pair of numbers [x, y]" : "must be a pair of numbers [min, max]"};
       }
       for (int k = 0; k < 2; ++k) {
-        if (std::string broken = p.rule.violation(v[std::size_t(k)].get<double>()); !broken.empty()) {
-          return std::string(vec ? (k == 0 ? "x " : "y ") : (k == 0 ? "min " : "max ")) + broken;
-        }
+        if (std::string broken = p.rule.violation(v[std::size_t(k)].get<double>()); !broken.empty()) return {broken, k};
       }
-      if (!vec && !(v[0].get<double>() < v[1].get<double>())) return "min must be less than max";
-      return "";
+      if (!vec && !(v[0].get<double>() < v[1].get<double>())) {
+        return {"must be greater than the minimum " + format_number(v[0].get<double>()), 1};
+      }
+      return {};
     }
     default:
-      return check_number(p.type, p.rule, v);
+      return {check_number(p.type, p.rule, v)};
   }
+}
+
+template <class S>
+void require_valid(const Parameter<S>& p, const json& v, const std::string& path) {
+  const Violation bad = check_value(p, v);
+  if (!bad) return;
+  if (bad.component >= 0) {
+    throw ParameterError(path + "[" + std::to_string(bad.component) + "]", format_value(v[std::size_t(bad.component)]),
+                         bad.rule);
+  }
+  throw ParameterError(path, format_value(v), bad.rule);
 }
 
 template <class S>

@@ -125,7 +125,7 @@ class StopSignals {
 const char* signal_name(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "a signal"; }
 
 // ---- checkpoint payload ----------------------------------------------------------------------
-// [parameters JSON] [Simulation::save_state] [driver state: next record, snapshot and
+// [case JSON] [Simulation::save_state] [driver state: next record, snapshot and
 // checkpoint times, wall seconds and resumes so far, the bodies and snapshots tables]
 
 std::filesystem::path checkpoint_path(const RunSettings& s) { return s.out / "checkpoint.bin"; }
@@ -170,55 +170,66 @@ void get_table(CheckpointReader& in, npy::RecordTable& table, const std::string&
   for (const auto& row : cells) table.append(std::span<const npy::RecordTable::Value>(row));
 }
 
-// Reads the checkpoint and checks it was written for these parameters; the reader is left at the
+// The leaves where two JSON documents differ, as "path = old in the checkpoint, new now".
+void list_differences(const json& was, const json& now, const std::string& path, std::vector<std::string>& out) {
+  if (was.is_object() && now.is_object()) {
+    for (const auto& [key, value] : was.items()) {
+      const std::string at = path.empty() ? key : path + "." + key;
+      list_differences(value, now.contains(key) ? now.at(key) : json(), at, out);
+    }
+    for (const auto& [key, value] : now.items()) {
+      if (!was.contains(key)) list_differences(json(), value, path.empty() ? key : path + "." + key, out);
+    }
+    return;
+  }
+  if (was.is_array() && now.is_array() && was.size() == now.size()) {
+    for (std::size_t k = 0; k < was.size(); ++k) {
+      list_differences(was[k], now[k], path + "[" + std::to_string(k) + "]", out);
+    }
+    return;
+  }
+  if (was != now) {
+    out.push_back(path + " = " + (was.is_null() ? "(absent)" : was.dump()) + " in the checkpoint, " +
+                  (now.is_null() ? "(absent)" : now.dump()) + " now");
+  }
+}
+
+// Reads the checkpoint and checks it was written for this case; the reader is left at the
 // solver's state.
-CheckpointReader open_checkpoint(const RunSettings& settings, const nlohmann::json& parameters) {
+CheckpointReader open_checkpoint(const RunSettings& settings, const json& case_json) {
   CheckpointReader in = read_checkpoint_file(checkpoint_path(settings));
   const std::string stored = in.get_string();
-  const std::string current = parameters.dump();
+  const std::string current = case_json.dump();
   if (stored == current) return in;
-  nlohmann::json old;
+  json old;
   try {
-    old = nlohmann::json::parse(stored);
-  } catch (const nlohmann::json::exception&) {
-    in.fail("unreadable parameters");
+    old = json::parse(stored);
+  } catch (const json::exception&) {
+    in.fail("unreadable case");
   }
-  if (old.is_object() && parameters.is_object() && old.value("scenario", "") != parameters.value("scenario", "")) {
-    in.fail("was written by the " + old.value("scenario", std::string("?")) + " scenario, not by " +
-            parameters.value("scenario", std::string("?")));
+  if (old.is_object() && case_json.is_object() && old.value("name", "") != case_json.value("name", "")) {
+    in.fail("was written by the case " + old.value("name", std::string("?")) + ", not by " +
+            case_json.value("name", std::string("?")));
   }
+  std::vector<std::string> differences;
+  list_differences(old, case_json, "", differences);
   std::string diff;
-  int differences = 0;
-  const auto add = [&](const std::string& key, const nlohmann::json& was, const nlohmann::json& now) {
-    if (++differences > 4) return;  // the first few name the problem
-    if (!diff.empty()) diff += ", ";
-    diff += key + " = " + (was.is_null() ? "(absent)" : was.dump()) + " in the checkpoint, " +
-            (now.is_null() ? "(absent)" : now.dump()) + " now";
-  };
-  if (old.is_object() && parameters.is_object()) {
-    for (const auto& [key, was] : old.items()) {
-      const auto now = parameters.contains(key) ? parameters.at(key) : nlohmann::json();
-      if (was != now) add(key, was, now);
-    }
-    for (const auto& [key, now] : parameters.items()) {
-      if (!old.contains(key)) add(key, nullptr, now);
-    }
-  }
-  if (differences > 4) diff += " and " + std::to_string(differences - 4) + " more";
-  in.fail("was written with other parameters (" + (diff.empty() ? std::string("differ") : diff) +
-          "); resume with the flags of the interrupted run");
+  for (std::size_t k = 0; k < std::min<std::size_t>(4, differences.size()); ++k) diff += (k ? ", " : "") + differences[k];
+  if (differences.size() > 4) diff += " and " + std::to_string(differences.size() - 4) + " more";
+  in.fail("was written for another case (" + (diff.empty() ? std::string("it differs") : diff) +
+          "); resume with the case and flags of the interrupted run");
 }
 
 }  // namespace
 
-void prepare_output_folder(const RunSettings& settings, const nlohmann::json& parameters) {
+void prepare_output_folder(const RunSettings& settings, const json& case_json) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (settings.resume) {
     if (!fs::is_directory(settings.out, ec)) {
       throw std::invalid_argument("--resume " + settings.out.string() + ": no such output folder");
     }
-    (void)open_checkpoint(settings, parameters);
+    (void)open_checkpoint(settings, case_json);
     return;
   }
   if (fs::exists(settings.out, ec)) {
@@ -232,9 +243,9 @@ void prepare_output_folder(const RunSettings& settings, const nlohmann::json& pa
   }
 }
 
-int run_to_end(Simulation& sim, const RunSettings& settings, const nlohmann::json& parameters) {
+int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_json) {
   namespace fs = std::filesystem;
-  if (!settings.resume) prepare_output_folder(settings, parameters);
+  if (!settings.resume) prepare_output_folder(settings, case_json);
   const StopSignals signals;  // from here on SIGINT / SIGTERM stop the run after its current step
   const auto start = Clock::now();
   npy::RecordTable bodies = make_body_table();
@@ -246,7 +257,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const nlohmann::jso
   int64_t resumes = 0;
   if (settings.resume) {
     // Everything is read and checked before anything is written.
-    CheckpointReader in = open_checkpoint(settings, parameters);
+    CheckpointReader in = open_checkpoint(settings, case_json);
     sim.load_state(in);
     next_record = in.get<double>();
     next_snapshot = in.get<double>();
@@ -266,9 +277,9 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const nlohmann::jso
   const double t_start = sim.time();
   const int64_t steps_start = sim.steps();
 
-  nlohmann::json run{{"engine", "ibsph"},
+  json run{{"engine", "ibsph"},
                      {"engine_version", IBSPH_VERSION},
-                     {"parameters", parameters},
+                     {"case", case_json},
                      {"threads", max_threads()},
                      {"checkpoint_interval_s", settings.checkpoint_interval},
                      {"status", "running"},
@@ -282,7 +293,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const nlohmann::jso
     run["resumes"] = resumes;
     run["resumed_from"] = {{"step", steps_start}, {"t", t_start}};
   }
-  const auto write_run = [&] { write_file_atomically(settings.out / "run.json", run.dump(2) + "\n"); };
+  const auto write_run = [&] { write_file_atomically(settings.out / "run.json", pretty_json(run)); };
   const auto write_tables = [&] {
     snapshots.write(settings.out / "snapshots.npy");
     bodies.write(settings.out / "bodies.npy");
@@ -303,7 +314,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const nlohmann::jso
   };
   const auto write_checkpoint = [&] {
     CheckpointWriter out;
-    out.put_string(parameters.dump());
+    out.put_string(case_json.dump());
     sim.save_state(out);
     out.put(next_record);
     out.put(next_snapshot);

@@ -1,7 +1,7 @@
 #pragma once
 // Runs a built case to its end time and writes the output folder (DESIGN 5):
-//   OUT/run.json        parameters, engine version, status, and for the whole run the keys
-//                       `particles`, `steps` and `wall_seconds`
+//   OUT/run.json        the resolved case (`case`), engine version, status, and for the whole run
+//                       the keys `particles`, `steps` and `wall_seconds`
 //   OUT/bodies.npy      structured array, one row per body per record: t [s], body, x, y [m],
 //                       theta [rad], vx, vy [m/s], omega [rad/s], fx, fy [N/m], torque [N],
 //                       contact_fx, contact_fy [N/m]
@@ -24,8 +24,7 @@
 #include <filesystem>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "engine/parameter_table.hpp"
 #include "engine/simulation.hpp"
 
 namespace ibsph {
@@ -46,9 +45,9 @@ struct RunSettings {
 // Checks the output folder; call before building anything expensive. A new run: refuses
 // (std::invalid_argument) a path that is not a folder, or a folder that exists and is not empty
 // unless settings.overwrite. A resumed run: refuses (CheckpointError, an std::invalid_argument) a
-// missing, truncated, corrupted or foreign out/checkpoint.bin, or one written with other
-// `parameters` (the message names the keys that differ). Writes nothing.
-void prepare_output_folder(const RunSettings& settings, const nlohmann::json& parameters);
+// missing, truncated, corrupted or foreign out/checkpoint.bin, or one written for another case
+// (the message names the keys that differ). Writes nothing.
+void prepare_output_folder(const RunSettings& settings, const json& case_json);
 
 // Outcome codes the scenario binaries return: 0 done, 3 numerical blow-up, 128 + the signal
 // number when stopped by SIGINT (130) or SIGTERM (143) with a checkpoint written.
@@ -56,12 +55,12 @@ inline constexpr int exit_blow_up = 3;
 inline constexpr int exit_sigint = 130;
 inline constexpr int exit_sigterm = 143;
 
-// Steps `sim` to settings.t_end, recording as described above; `parameters` goes into run.json
-// under "parameters" and into the checkpoint. With settings.resume, `sim` must be built exactly as
-// for the interrupted run; its state, and the driver's, are then loaded from the checkpoint (a
+// Steps `sim` to settings.t_end, recording as described above; `case_json` (the resolved case)
+// goes into run.json under "case" and identifies the case in the checkpoint. With settings.resume,
+// `sim` must be built exactly as for the interrupted run; its state, and the driver's, are then loaded from the checkpoint (a
 // mismatch is a CheckpointError, thrown before anything is written). Returns 0, exit_blow_up
 // after writing the last good snapshot and the message (also printed on stderr), or exit_sigint /
 // exit_sigterm after writing the checkpoint.
-int run_to_end(Simulation& sim, const RunSettings& settings, const nlohmann::json& parameters);
+int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_json);
 
 }  // namespace ibsph

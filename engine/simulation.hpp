@@ -142,6 +142,8 @@ class Simulation {
   [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
   [[nodiscard]] const std::vector<RigidBody>& bodies() const { return bodies_; }
   [[nodiscard]] double support_radius() const { return kernel_.h; }
+  // Particle i for messages: "id 7 (wall 0) at (x, y) m".
+  [[nodiscard]] std::string describe_particle(int32_t i) const;
   // Immersed boundary: the markers and pair lists of the current step, and the forcing totals of
   // the predictor and corrector stages of the last step.
   [[nodiscard]] const ImmersedBoundary& immersed_boundary() const { return ib_; }
@@ -188,6 +190,9 @@ class Simulation {
   void compute_time_step(bool lists_just_built);
   [[nodiscard]] double max_speed_squared() const;  // eq. 29's V_max^2 at the start of a step
   void set_time_step(double min_pair_distance, double vmax2);  // eq. 29 (dx_min infinity: no pair)
+  // Throws for a zero or non-finite dt, naming the closest pair: std::invalid_argument before the
+  // first step (the layout is bad), BlowUpError after.
+  [[noreturn]] void refuse_time_step(double vmax2) const;
   // r^{n+1} = r^n + dt V^{n+1} for the fluid (eq. 28); returns V_max^2 over the fluid.
   double advect_fluid();
   // Bodies to X^{n+1}, their particles with them, everything wrapped into periodic boxes.

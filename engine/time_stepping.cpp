@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
@@ -107,8 +108,35 @@ void Simulation::set_time_step(double dmin, double vmax2) {
   double dt = dmin / umax;  // eq. 29, acoustic limit
   if (params_.mu > 0) dt = std::min(dt, params_.rho0 * dmin * dmin / params_.mu);  // viscous limit
   dt_ = params_.alpha * dt * params_.dt_factor;  // dt_factor: debug, 1 unless forced
+  if (!(dt_ > 0) || !std::isfinite(dt_) || time_ + dt_ == time_) refuse_time_step(vmax2);
 }
 
+std::string Simulation::describe_particle(int32_t i) const {
+  const auto kind = static_cast<ParticleKind>(store_[core_.kind][std::size_t(i)]);
+  const int32_t owner = store_[core_.owner][std::size_t(i)];
+  std::ostringstream out;
+  out << "id " << store_[core_.id][std::size_t(i)] << " ("
+      << (kind == ParticleKind::fluid ? std::string("fluid")
+          : kind == ParticleKind::wall ? "wall " + std::to_string(owner)
+                                       : "body " + std::to_string(owner))
+      << ") at (" << store_[core_.x][std::size_t(i)] << ", " << store_[core_.y][std::size_t(i)] << ") m";
+  return out.str();
+}
+
+void Simulation::refuse_time_step(double vmax2) const {
+  // eq. 29 gives no usable step: two particles on top of each other, or a non-finite speed.
+  const auto pair = search_.closest_pair(store_[core_.x], store_[core_.y]);
+  std::ostringstream msg;
+  msg << "the time step of eq. 29 is " << dt_ << " s at step " << steps_ << ", t = " << time_ << " s";
+  if (!std::isfinite(vmax2)) msg << ": the largest speed is not finite";
+  if (pair.i >= 0) {
+    msg << (steps_ == 0 && pair.distance < 1e-3 * params_.dx0 ? ": particles coincide: " : ": closest particles ")
+        << describe_particle(pair.i) << " and " << describe_particle(pair.j) << ", " << pair.distance << " m apart";
+  }
+  // Before the first step the layout is at fault (bad input); later the run has blown up.
+  if (steps_ == 0) throw std::invalid_argument(msg.str());
+  throw BlowUpError(msg.str());
+}
 
 double Simulation::advect_fluid() {
   const int32_t n = store_.size();

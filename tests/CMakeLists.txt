@@ -5,17 +5,17 @@ include(Catch)
 
 file(GLOB IBSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(ibsph_tests main.cpp ${IBSPH_TEST_SOURCES})
+target_include_directories(ibsph_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ibsph_tests PRIVATE ibsph_engine Catch2::Catch2)
-# Regression tests run the scenario binaries (test_immersed_boundary.cpp).
-add_dependencies(ibsph_tests falling_cylinder couette_migration)
 target_compile_definitions(ibsph_tests PRIVATE
   IBSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IBSPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
   IBSPH_PYTHON="${IBSPH_PYTHON}"
   IBSPH_FALLING_CYLINDER="$<TARGET_FILE:falling_cylinder>"
-  IBSPH_COUETTE_MIGRATION="$<TARGET_FILE:couette_migration>")
-# The analysis, regression and reliability tests drive the scenario binaries.
-add_dependencies(ibsph_tests falling_cylinder couette_migration)
+  IBSPH_COUETTE_MIGRATION="$<TARGET_FILE:couette_migration>"
+  IBSPH_RUNNER="$<TARGET_FILE:ibsph>")
+# The analysis, regression, reliability and case-file tests drive the binaries.
+add_dependencies(ibsph_tests falling_cylinder couette_migration ibsph)
 # ctest -j2 runs two test processes on the 2-core machines: one OpenMP thread each, passive
 # waiting, so that busy-waiting threads never fight over the cores (tests that compare thread
 # counts set them explicitly).

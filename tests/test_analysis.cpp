@@ -2,7 +2,7 @@
 // falling_cylinder run with --vtk, its figures, and --check passing on the run and failing on a
 // corrupted copy or on times the run does not reach; the Couette checks with their default
 // (acceptance) bounds on a run whose body record is replaced by the reference curve itself.
-#include "scenario_process.hpp"
+#include "support/shell_commands.hpp"
 
 using namespace ibsph::test_support;
 
@@ -39,7 +39,7 @@ TEST_CASE("analysis: coarse falling_cylinder run with --vtk, figures, --check on
     CHECK(fs::is_regular_file(out / name));
   }
   {  // the scenario's --vtk output equals its .npy output
-    const Result r = run(python() + " " + quoted(std::string(IBSPH_SOURCE_DIR) + "/tests/vtp_check.py") + " run " +
+    const Result r = run(python() + " " + quoted(std::string(IBSPH_SOURCE_DIR) + "/tests/support/vtp_check.py") + " run " +
                              quoted(out),
                          dir / "vtp.log");
     INFO(r.out);

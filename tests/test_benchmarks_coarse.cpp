@@ -5,7 +5,7 @@
 // shifting and the body coupling. The sanitizer stage of .ci/run skips these: under ASan they
 // take ten times as long and test no more memory paths than the
 // analysis test's short run (tag [long], left out by tests/CMakeLists.txt under IBSPH_SANITIZE).
-#include "scenario_process.hpp"
+#include "support/shell_commands.hpp"
 
 using namespace ibsph::test_support;
 

@@ -623,11 +623,11 @@ std::vector<BodyRecord> run_scenario(const std::string& binary, const std::strin
   command += "'";
   INFO(command);
   REQUIRE(std::system(command.c_str()) == 0);
-  // run.json records the method.
+  // run.json records the method and its options.
   std::ifstream run_json(dir.path() / "run.json");
   const std::string run((std::istreambuf_iterator<char>(run_json)), std::istreambuf_iterator<char>());
   CHECK(run.find("\"method\": \"ib\"") != std::string::npos);
-  CHECK(run.find("\"ib_sweeps\"") != std::string::npos);
+  CHECK(run.find("\"sweeps\"") != std::string::npos);
   CHECK(run.find("\"status\": \"completed\"") != std::string::npos);
   const fs::path table = dir.path() / "bodies.txt";
   const std::string script = "import numpy as np; b = np.load('" + (dir.path() / "bodies.npy").string() +

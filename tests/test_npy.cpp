@@ -1,7 +1,7 @@
 // The .npy writer and atomic file output. Files are read back by numpy itself (IBSPH_PYTHON),
 // an independent reader, and compared value by value (floats bit-exactly, via float.hex) and
 // byte by byte.
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include <unistd.h>
 
 #include <atomic>

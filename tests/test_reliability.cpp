@@ -4,8 +4,9 @@
 // an uninterrupted run; and the bytes do not depend on the thread count. The binaries are run as
 // child processes (posix_spawn), with coarse, short cases of a few seconds each; the checkpoint
 // round trip is also tested on the library directly.
-#include "scenario_process.hpp"
-#include "temp_dir.hpp"
+#include "support/shell_commands.hpp"
+#include "support/temp_dir.hpp"
+#include "support/child_process.hpp"
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -45,85 +46,8 @@ const std::string falling_cylinder = IBSPH_FALLING_CYLINDER;
 const std::string couette_migration = IBSPH_COUETTE_MIGRATION;
 
 using ibsph::test_support::TempDir;
+using namespace ibsph::test_support::child;
 using ibsph::test_support::numpy_check;
-
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  REQUIRE(in.good());
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// Every entry below `root` (relative path -> bytes; folders map to "<dir>"): a folder's whole content.
-std::map<std::string, std::string> tree(const fs::path& root) {
-  std::map<std::string, std::string> out;
-  if (!fs::exists(root)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(root)) {
-    out[fs::relative(e.path(), root).string()] = e.is_directory() ? "<dir>" : read_bytes(e.path());
-  }
-  return out;
-}
-
-// A child process running `binary args...`, stdout to /dev/null, stderr to `stderr_path`.
-pid_t spawn(const std::string& binary, const std::vector<std::string>& args, const fs::path& stderr_path) {
-  std::vector<std::string> all{binary};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  REQUIRE(rc == 0);
-  return pid;
-}
-
-struct Outcome {
-  int exit_code = -1;  // -1 if killed by a signal
-  int signal = 0;      // the signal that killed it, 0 if it exited
-  std::string stderr_text;
-};
-
-Outcome wait_for(pid_t pid, const fs::path& stderr_path) {
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) REQUIRE(errno == EINTR);
-  Outcome o;
-  if (WIFEXITED(status)) o.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
-  o.stderr_text = read_bytes(stderr_path);
-  return o;
-}
-
-Outcome run(const std::string& binary, const std::vector<std::string>& args, const TempDir& scratch) {
-  static std::atomic<int> counter{0};
-  const fs::path err = scratch / ("stderr_" + std::to_string(counter++) + ".txt");
-  return wait_for(spawn(binary, args, err), err);
-}
-
-std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
-nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(read_bytes(path)); }
-
-// Waits (polling) until `path` exists or the child has exited; false if it exited first.
-bool wait_for_file(const fs::path& path, pid_t child) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (fs::exists(path)) return true;
-    siginfo_t info{};
-    if (waitid(P_PID, id_t(child), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == child) {
-      return false;  // exited (and still waitable)
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  FAIL("timed out waiting for " << path);
-  return false;
-}
 
 int random_between(int low, int high) {
   static std::mt19937 rng{std::random_device{}()};
@@ -132,14 +56,6 @@ int random_between(int low, int high) {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// The outputs that must be the same bytes as an uninterrupted run: the body series, the snapshot
-// index and every particle snapshot.
-void require_same_outputs(const fs::path& got, const fs::path& reference) {
-  REQUIRE(read_bytes(got / "bodies.npy") == read_bytes(reference / "bodies.npy"));
-  REQUIRE(read_bytes(got / "snapshots.npy") == read_bytes(reference / "snapshots.npy"));
-  REQUIRE(tree(got / "snapshots") == tree(reference / "snapshots"));
 }
 
 // Coarse, short cases: a few seconds of CPU each.
@@ -186,8 +102,8 @@ TEST_CASE("reliability: bad input exits 2 with a message naming the value, and w
   const auto cm = [&](std::vector<std::string> a, std::string e) { return Case{&couette_migration, a + into_pre, e}; };
   const std::vector<Case> cases{
       // spacing, resolution, physical constants, sizes
-      fc({"--dx", "-1e-4"}, "--dx -0.0001: must be positive"),
-      fc({"--dx", "5e-4"}, "--dx 0.0005: only 2.5 particles per radius"),
+      fc({"--dx", "-1e-4"}, "--dx -1e-4: must be positive"),
+      fc({"--dx", "5e-4"}, "--dx 5e-4: only 2.5 particles per radius"),
       fc({"--dx", "abc"}, "--dx = abc"),
       fc({"--rho-f", "0"}, "--rho-f 0: must be positive"),
       fc({"--rho-s", "-1250"}, "--rho-s -1250: must be positive"),
@@ -212,18 +128,23 @@ TEST_CASE("reliability: bad input exits 2 with a message naming the value, and w
       fc({"--t-end", "nan"}, "--t-end nan: must be positive"),
       fc({"--output-interval", "-1"}, "--output-interval -1: must be >= 0"),
       fc({"--checkpoint-interval", "-0.5"}, "--checkpoint-interval -0.5: must be >= 0"),
-      fc({"--threads", "-2"}, "--threads -2: must be >= 0"),
+      fc({"--threads", "-2"}, "--threads -2: must be between 0"),
+      // found tried as a new user would: these crashed, hung or started building 1.2e9 particles
+      fc({"--threads", "100000"}, "--threads 100000: must be between 0 (OpenMP's default) and"),
+      fc({"--output-interval", "1e-300"}, "--output-interval 1e-300: gives 8e+299 body records"),
+      fc({"--snapshot-interval", "1e-9"}, "--snapshot-interval 1e-9: gives 8e+08 snapshots"),
+      fc({"--dx", "1e-6"}, "--dx 1e-6: the case needs about 1.2e+09 particles and "),
       fc({"--debug-dt-factor", "0"}, "--debug-dt-factor 0: must be positive"),
       fc({"--bogus-flag", "1"}, "--bogus-flag"),
-      cm({"--method", "sph-magic"}, "--method sph-magic: unknown method"),
+      cm({"--method", "sph-magic"}, "--method sph-magic: unknown value; must be one of direct, ib"),
       // output folder
       {&falling_cylinder, {"--out", pre.string(), "--quiet"}, "output folder " + pre.string() + " exists and is not empty"},
       {&falling_cylinder, {"--out", (pre / "notes.txt").string(), "--quiet"}, "notes.txt exists and is not a folder"},
       // resume
       {&falling_cylinder, {"--resume", missing.string(), "--quiet"}, "--resume " + missing.string() + ": no such output folder"},
       {&falling_cylinder, {"--resume", pre.string(), "--quiet"}, pre.string() + "/checkpoint.bin: no such file"},
-      {&couette_migration, couette_short + std::vector<std::string>{"--resume", interrupted.string(), "--c", "0.5"}, "c_m_s = 0.25 in the checkpoint, 0.5 now"},
-      {&falling_cylinder, {"--dx", "2.5e-4", "--t-end", "0.01", "--resume", interrupted.string(), "--quiet"}, "written by the couette_migration scenario, not by falling_cylinder"},
+      {&couette_migration, couette_short + std::vector<std::string>{"--resume", interrupted.string(), "--c", "0.5"}, "fluid.sound_speed_m_s = 0.25 in the checkpoint, 0.5 now"},
+      {&falling_cylinder, {"--dx", "2.5e-4", "--t-end", "0.01", "--resume", interrupted.string(), "--quiet"}, "written by the case couette_migration, not by falling_cylinder"},
       {&couette_migration, couette_short + std::vector<std::string>{"--resume", interrupted.string(), "--out", pre.string()}, "--out " + pre.string() + ": differs from --resume"},
       {&couette_migration, couette_short + std::vector<std::string>{"--resume", interrupted.string(), "--beta", "0.02"}, "beta = 0.01 in the checkpoint, 0.02 now"},
       {&couette_migration, couette_short + std::vector<std::string>{"--resume", corrupted.string()}, "payload hash mismatch"},

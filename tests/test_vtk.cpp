@@ -1,8 +1,8 @@
-// The VTK XML writer (engine/vtk_writer.hpp). Files are read back by tests/vtp_check.py, a reader
+// The VTK XML writer (engine/vtk_writer.hpp). Files are read back by tests/support/vtp_check.py, a reader
 // written from the file format's definition (xml.etree + numpy, no engine code), and compared
 // bit for bit with values the test knows or with the .npy output of the same run.
 // (VTK's own Python module is not installed on the development machines, so it is not used.)
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include <unistd.h>
 
 #include <atomic>
@@ -29,11 +29,11 @@ namespace {
 
 using ibsph::test_support::TempDir;
 
-// Runs tests/vtp_check.py with the given arguments; true if every check held.
+// Runs tests/support/vtp_check.py with the given arguments; true if every check held.
 bool vtp_check(const std::string& arguments) {
   const std::string python = IBSPH_PYTHON;
   if (python.empty()) FAIL("numpy is required to read the .vtp files back: configure with -DIBSPH_PYTHON=<python3 with numpy>");
-  const std::string command = "'" + python + "' '" IBSPH_SOURCE_DIR "/tests/vtp_check.py' " + arguments;
+  const std::string command = "'" + python + "' '" IBSPH_SOURCE_DIR "/tests/support/vtp_check.py' " + arguments;
   return std::system(command.c_str()) == 0;
 }
 

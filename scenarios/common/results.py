@@ -20,19 +20,49 @@ def load_reference_csv(path):
 
 
 class Run:
-    """One output folder: meta (run.json), bodies (bodies.npy rows of one body), label."""
+    """One output folder: meta (run.json), case (its resolved case), bodies (bodies.npy rows of one
+    body), label."""
 
     def __init__(self, run_dir, body=0):
         self.dir = run_dir
         with open(os.path.join(run_dir, "run.json")) as f:
             self.meta = json.load(f)
-        self.parameters = self.meta["parameters"]
+        self.case = self.meta["case"]
         rows = np.load(os.path.join(run_dir, "bodies.npy"))
         self.all_bodies = rows
         self.bodies = rows[rows["body"] == body]
-        if len(self.bodies) == 0:
+        if len(self.bodies) == 0 and len(self.case.get("bodies", [])) > 0:
             raise SystemExit(f"error: {run_dir}/bodies.npy has no rows for body {body}")
-        self.label = f'{self.parameters["method"]}, dx0 = {self.parameters["dx_m"]:.3g} m'
+        self.label = f"{self.method}, dx0 = {self.dx0:.3g} m"
+
+    @property
+    def method(self):
+        return self.case["solid"]["method"]
+
+    @property
+    def dx0(self):
+        return self.case["numerics"]["dx0_m"]
+
+    def extent(self, axis):
+        """(min, max) of the domain along 'x' or 'y'; a periodic length rounded to whole dx0, as the
+        engine lays it out."""
+        low, high = self.case["domain"][f"{axis}_m"]
+        if self.case["domain"][f"periodic_{axis}"]:
+            high = low + round((high - low) / self.dx0) * self.dx0
+        return low, high
+
+    def length(self, axis):
+        low, high = self.extent(axis)
+        return high - low
+
+    def period(self, axis):
+        """The periodic length along `axis`, or None."""
+        return self.length(axis) if self.case["domain"][f"periodic_{axis}"] else None
+
+    def radius(self, body=0):
+        """Radius of a circular body, or None."""
+        shape = self.case["bodies"][body]["shape"] if body < len(self.case.get("bodies", [])) else {}
+        return shape.get("radius_m") if shape.get("type") == "circle" else None
 
     @property
     def t(self):
@@ -226,7 +256,7 @@ def plot_snapshots(runs, index, colour, out, period_x=None):
     axes = axes.ravel()
     image = None
     for ax, run, (k, t, p) in zip(axes, runs, shots):
-        dx = run.parameters["dx_m"]
+        dx = run.dx0
         points_per_m = 72.0 * (panel[0] if wide else panel[0] - 0.5) / width
         size = max(0.02, (1.15 * dx * points_per_m) ** 2)  # a little over dx0: no gaps on a lattice
         fluid, wall, body = p["kind"] == 0, p["kind"] == 1, p["kind"] == 2
@@ -234,12 +264,13 @@ def plot_snapshots(runs, index, colour, out, period_x=None):
                            cmap=cmap, vmin=vmin, vmax=vmax)
         ax.scatter(p["x"][wall], p["y"][wall], s=size, marker="s", linewidths=0, color="0.6")
         ax.scatter(p["x"][body], p["y"][body], s=size, marker="s", linewidths=0, color="0.35")
-        radius = run.parameters.get("radius_m")
-        if radius:
-            for cx, cy in run.body_states_at(t).values():
-                images = [0.0] if period_x is None else [-period_x, 0.0, period_x]
-                for shift in images:
-                    ax.add_patch(Circle((cx + shift, cy), radius, fill=False, color="k", lw=1.0))
+        for k, (cx, cy) in run.body_states_at(t).items():
+            radius = run.radius(k)
+            if not radius:
+                continue
+            images = [0.0] if period_x is None else [-period_x, 0.0, period_x]
+            for shift in images:
+                ax.add_patch(Circle((cx + shift, cy), radius, fill=False, color="k", lw=1.0))
         ax.set_xlim(all_x.min() - dx, all_x.max() + dx)
         ax.set_ylim(all_y.min() - dx, all_y.max() + dx)
         ax.set_aspect("equal")

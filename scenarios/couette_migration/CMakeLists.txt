@@ -1,3 +1,3 @@
 add_executable(couette_migration main.cpp)
-target_link_libraries(couette_migration PRIVATE ibsph_engine CLI11::CLI11)
-target_include_directories(couette_migration PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(couette_migration PRIVATE ibsph_cli)
+ibsph_embed_case(couette_migration ${CMAKE_CURRENT_SOURCE_DIR}/case.json)

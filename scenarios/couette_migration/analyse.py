@@ -58,7 +58,7 @@ def main():
     summary = []
     for run in runs:
         b = run.bodies
-        height = run.parameters["height_m"]
+        height = run.length("y")
         c = Comparison(t_ref, y_ref, b["t"], b["y"], lambda run_y, ref_y: (run_y - ref_y) / height)
         print(f"{run.dir}: {run.label}, status {run.meta['status']}, t reached {b['t'][-1]:.4g} s")
         print_comparison(c, "  t [s]   y/H run   y/H ref   (run - ref)/H",
@@ -90,14 +90,14 @@ def main():
                   f"{final:.4f}")
 
     if not args.no_figures:
-        height = runs[0].parameters["height_m"]
+        height = runs[0].length("y")
         written = [plot_against_reference((t_ref, y_ref / height), "Feng 2002",
-                                          [(r.label, r.t, r.bodies["y"] / r.parameters["height_m"]) for r in runs],
+                                          [(r.label, r.t, r.bodies["y"] / r.length("y")) for r in runs],
                                           "t [s]", "y / H", args.png or os.path.join(runs[0].dir, "couette_y.png"),
                                           "Couette migration: height of the centre (paper Fig. 4)")]
         index = runs[0].snapshot(args.snapshot)[0]
         written.append(plot_snapshots(runs, args.snapshot, args.colour, args.snapshot_png or os.path.join(
-            runs[0].dir, f"couette_snapshot_{index:06d}.png"), period_x=runs[0].parameters.get("length_m")))
+            runs[0].dir, f"couette_snapshot_{index:06d}.png"), period_x=runs[0].period("x")))
         for path in written:
             if path:
                 print(f"wrote {path}")

@@ -242,7 +242,8 @@ def main():
             radius = float(sys.argv[4])
         elif os.path.isfile(os.path.join(sys.argv[2], "run.json")):
             with open(os.path.join(sys.argv[2], "run.json")) as f:
-                radius = json.load(f).get("parameters", {}).get("radius_m")
+                bodies = json.load(f).get("case", {}).get("bodies", [])
+                radius = bodies[0]["shape"].get("radius_m") if bodies else None
         check_run(sys.argv[2], radius)
     elif len(sys.argv) == 4 and sys.argv[1] == "arrays":
         check_arrays(sys.argv[2], sys.argv[3])

@@ -1,0 +1,163 @@
+#include "engine/case_builder.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/geometry.hpp"
+
+namespace ibsph {
+
+DomainSpec rounded_domain(const DomainSpec& d, double dx0) {
+  DomainSpec r = d;
+  if (d.periodic_x) r.x.max = d.x.min + double(std::llround(d.x.length() / dx0)) * dx0;
+  if (d.periodic_y) r.y.max = d.y.min + double(std::llround(d.y.length() / dx0)) * dx0;
+  return r;
+}
+
+SearchDomain search_domain_for(const DomainSpec& d, double dx0) {
+  const DomainSpec r = rounded_domain(d, dx0);
+  SearchDomain s;
+  s.x_min = r.periodic_x ? r.x.min : r.x.min - dx0;
+  s.x_max = r.periodic_x ? r.x.max : r.x.max + dx0;
+  s.y_min = r.periodic_y ? r.y.min : r.y.min - dx0;
+  s.y_max = r.periodic_y ? r.y.max : r.y.max + dx0;
+  s.periodic_x = r.periodic_x;
+  s.periodic_y = r.periodic_y;
+  return s;
+}
+
+LatticeLine lattice_line(const Interval& range, double dx0, bool periodic) {
+  const int64_t n = std::llround(range.length() / dx0);
+  if (periodic) return {range.min, dx0, 0, n, 0.5};
+  return {range.min, dx0, 1, std::max<int64_t>(0, n - 1), 0.0};
+}
+
+int add_box_walls(Simulation& sim, const DomainSpec& domain, const WallSpec& box) {
+  const double dx0 = sim.parameters().dx0;
+  const DomainSpec d = rounded_domain(domain, dx0);
+  const double x0 = d.x.min, x1 = d.x.max, y0 = d.y.min, y1 = d.y.max;
+  struct Side {
+    Vec2 velocity, from, to, normal, plane_point;
+  };
+  std::vector<Side> sides;
+  // Along a periodic direction the layer sits at the half-spacing offsets and does not meet
+  // itself across the seam; between walls the bottom and top sides own the corners.
+  if (!d.periodic_y) {
+    const Vec2 a = d.periodic_x ? Vec2{x0 + 0.5 * dx0, 0} : Vec2{x0, 0};
+    const Vec2 b = d.periodic_x ? Vec2{x1 - 0.5 * dx0, 0} : Vec2{x1, 0};
+    sides.push_back({box.bottom_velocity, {a.x, y0}, {b.x, y0}, {0, 1}, {x0, y0}});
+    sides.push_back({box.top_velocity, {a.x, y1}, {b.x, y1}, {0, -1}, {x0, y1}});
+  }
+  if (!d.periodic_x) {
+    const double a = d.periodic_y ? y0 + 0.5 * dx0 : y0 + dx0;
+    const double b = d.periodic_y ? y1 - 0.5 * dx0 : y1 - dx0;
+    sides.push_back({box.left_velocity, {x0, a}, {x0, b}, {1, 0}, {x0, y0}});
+    sides.push_back({box.right_velocity, {x1, a}, {x1, b}, {-1, 0}, {x1, y0}});
+  }
+  std::vector<std::pair<Vec2, int32_t>> walls;  // one wall per distinct velocity
+  for (const auto& s : sides) {
+    int32_t wall = -1;
+    for (const auto& [v, index] : walls)
+      if (v.x == s.velocity.x && v.y == s.velocity.y) wall = index;
+    if (wall < 0) {
+      wall = sim.add_wall({s.velocity});
+      walls.emplace_back(s.velocity, wall);
+    }
+    sim.add_wall_segment(wall, s.from, s.to, s.normal);
+  }
+  for (const auto& s : sides) sim.add_contact_plane({s.plane_point, s.normal});
+  return int(walls.size());
+}
+
+void add_segment_wall(Simulation& sim, const DomainSpec& domain, const WallSpec& w) {
+  const double dx0 = sim.parameters().dx0;
+  const DomainSpec d = rounded_domain(domain, dx0);
+  const Vec2 n = (1.0 / norm(w.normal)) * w.normal;
+  Vec2 from = w.from, to = w.to;
+  // A segment across a whole periodic length is laid out at the half-spacing offsets.
+  if (d.periodic_x && from.y == to.y && spans(from.x, to.x, d.x)) {
+    from.x = d.x.min + 0.5 * dx0;
+    to.x = d.x.max - 0.5 * dx0;
+  }
+  if (d.periodic_y && from.x == to.x && spans(from.y, to.y, d.y)) {
+    from.y = d.y.min + 0.5 * dx0;
+    to.y = d.y.max - 0.5 * dx0;
+  }
+  const int32_t wall = sim.add_wall({w.velocity});
+  sim.add_wall_segment(wall, from, to, n);
+  sim.add_contact_plane({w.from, n});
+}
+
+int64_t fill_fluid(Simulation& sim, const DomainSpec& domain, const InitialVelocitySpec& initial,
+                   std::span<const WallSpec> walls) {
+  const auto& p = sim.parameters();
+  const double dx0 = p.dx0;
+  const DomainSpec d = rounded_domain(domain, dx0);
+  const LatticeLine lx = lattice_line(d.x, dx0, d.periodic_x), ly = lattice_line(d.y, dx0, d.periodic_y);
+  const bool ib = p.body_method == BodyMethod::immersed_boundary;
+  const auto box = sim.search().periodic_box();
+  std::vector<const WallSpec*> segments;
+  for (const auto& w : walls)
+    if (w.type == WallType::segment) segments.push_back(&w);
+  const double k = 2 * std::numbers::pi / d.x.length();
+  const auto velocity_at = [&](Vec2 q) -> Vec2 {
+    switch (initial.type) {
+      case InitialVelocityType::rest: return {};
+      case InitialVelocityType::uniform: return initial.velocity;
+      case InitialVelocityType::linear_in_y: {
+        const double s = 2 * (q.y - d.y.min) / (d.y.max - d.y.min) - 1;  // -1 at the bottom, 1 at the top
+        const Vec2 mid = 0.5 * (initial.bottom + initial.top), half = 0.5 * (initial.top - initial.bottom);
+        return {mid.x + half.x * s, mid.y + half.y * s};
+      }
+      case InitialVelocityType::taylor_green:
+        return {initial.amplitude * std::sin(k * q.x) * std::cos(k * q.y),
+                -initial.amplitude * std::cos(k * q.x) * std::sin(k * q.y)};
+    }
+    return {};
+  };
+  const auto pressure_at = [&](Vec2 q) {
+    if (initial.type != InitialVelocityType::taylor_green) return p.p0;
+    const double u = initial.amplitude;
+    return p.p0 + p.rho0 * u * u / 4 * (std::cos(2 * k * q.x) + std::cos(2 * k * q.y));
+  };
+  int64_t filled = 0;
+  for (int64_t a = lx.first; a < lx.first + lx.count; ++a) {
+    for (int64_t b = ly.first; b < ly.first + ly.count; ++b) {
+      const Vec2 q{lx.site(a), ly.site(b)};
+      bool near_segment = false;
+      for (const auto* w : segments)
+        near_segment = near_segment || distance_to_segment(q, w->from, w->to, box) < (1 - 1e-9) * dx0;
+      if (near_segment) continue;
+      Vec2 v = velocity_at(q);
+      if (!ib) {
+        if (sim.inside_any_body(q, 0.5 * dx0)) continue;
+      } else if (const RigidBody* body = body_containing(sim, q)) {
+        double rx = q.x - body->state.position.x, ry = q.y - body->state.position.y;
+        box.minimum_image(rx, ry);
+        v = body->state.velocity + cross_z(body->state.angular_velocity, {rx, ry});
+      }
+      sim.add_fluid_particle(q, v, pressure_at(q));
+      ++filled;
+    }
+  }
+  return filled;
+}
+
+std::unique_ptr<Simulation> build_simulation(const CaseDescription& c) {
+  auto sim = std::make_unique<Simulation>(c.fluid, search_domain_for(c.domain, c.fluid.dx0));
+  for (const auto& w : c.walls) {
+    if (w.type == WallType::box) {
+      add_box_walls(*sim, c.domain, w);
+    } else {
+      add_segment_wall(*sim, c.domain, w);
+    }
+  }
+  for (const auto& b : c.bodies) {
+    sim->add_body(make_shape(b.shape), b.density, BodyState{b.position, b.angle, b.velocity, b.angular_velocity},
+                  b.motion == BodyMotion::fixed);
+  }
+  fill_fluid(*sim, c.domain, c.initial_velocity, c.walls);
+  return sim;
+}
+
+}  // namespace ibsph

@@ -1,0 +1,41 @@
+#include "engine/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ibsph {
+
+double distance_to_segment(Vec2 q, Vec2 a, Vec2 b, const kernels::PeriodicBox& box) {
+  // q relative to a, under the minimum image; the segment is shorter than a period or spans it.
+  double qx = q.x - a.x, qy = q.y - a.y;
+  box.minimum_image(qx, qy);
+  const Vec2 ab = b - a, aq{qx, qy};
+  const double length2 = dot(ab, ab);
+  const double s = length2 > 0 ? std::clamp(dot(aq, ab) / length2, 0.0, 1.0) : 0.0;
+  return norm(aq - s * ab);
+}
+
+bool spans(double a, double b, const Interval& range) {
+  const double tolerance = 1e-9 * range.length();
+  const double low = std::min(a, b), high = std::max(a, b);
+  return std::abs(low - range.min) <= tolerance && std::abs(high - range.max) <= tolerance;
+}
+
+const RigidBody* body_containing(const Simulation& sim, Vec2 q) {
+  const auto box = sim.search().periodic_box();
+  for (const auto& b : sim.bodies()) {
+    double dx = q.x - b.state.position.x, dy = q.y - b.state.position.y;
+    box.minimum_image(dx, dy);
+    if (b.shape->signed_distance(rotate({dx, dy}, -b.state.angle)) < 0) return &b;
+  }
+  return nullptr;
+}
+
+std::shared_ptr<const BodyShape> make_shape(const ShapeSpec& shape) {
+  switch (shape.type) {
+    case ShapeType::circle: return std::make_shared<Circle>(shape.radius);
+  }
+  return nullptr;
+}
+
+}  // namespace ibsph
