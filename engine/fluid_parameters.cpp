@@ -42,6 +42,9 @@ const std::vector<Parameter<FluidParameters>>& fluid_parameter_table() {
       parameter<P, &P::neighbour_skin_dx0>("numerics.neighbour_skin_dx0", "dx0", non_negative,
                                            "skin of the neighbour lists: speed only, results keep every pair inside "
                                            "the support"),
+      parameter<P, &P::hold_fluid_volume>("numerics.hold_fluid_volume", "", finite,
+                                          "hold the fluid's total volume (sum of m/rho) at its initial value, as a "
+                                          "closed or periodic domain does; off: the mean density may drift"),
       parameter<P, &P::max_density_ratio>("numerics.max_density_ratio", "", positive,
                                           "blow-up guard: the run stops when |rho/rho0 - 1| exceeds this"),
       parameter<P, &P::dt_factor>("numerics.debug_dt_factor", "", positive,

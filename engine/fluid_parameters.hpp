@@ -52,6 +52,10 @@ struct FluidParameters {
   // Skin of the neighbour lists [dx0]: pairs are listed out to the support plus the skin and the
   // lists (with the Morton sort) are rebuilt once a particle has moved half of it (docs/engine.md).
   double neighbour_skin_dx0 = 0.2;
+  // Hold the fluid's total volume sum_i m_i / rho_i at its initial value, as a closed or periodic
+  // domain holds its area: removes the drift of the mean density that the bias of the discrete
+  // divergence integrates up in long runs (docs/method.md §5).
+  bool hold_fluid_volume = true;
   double max_density_ratio = 0.5;  // blow-up guard: |rho / rho0 - 1| above this stops the run
   double dt_factor = 1;    // debug: multiplies the eq. 29 time step (> 1 lets a test force a blow-up)
   kernels::RenormalisationParams renormalisation{};

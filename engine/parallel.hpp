@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "kernels/neighbour_blocks.hpp"
 
@@ -173,6 +174,26 @@ double parallel_max(int32_t n, double init, Fn&& value) {
     result = nan_max(result, mine);
   }
   return result + 0.0;
+}
+
+// The sum of value(i) over [0, n), the same bits on any thread count: fixed chunks of
+// sum_chunk particles (the split does not depend on the team), each summed in index order on
+// whichever thread, then the chunks' sums added in chunk order.
+inline constexpr int32_t sum_chunk = 4096;
+template <class Fn>
+double ordered_sum(int32_t n, Fn&& value) {
+  const int32_t chunks = (n + sum_chunk - 1) / sum_chunk;
+  std::vector<double> partial(std::size_t(std::max(chunks, 1)), 0.0);
+#pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
+  for (int32_t c = 0; c < chunks; ++c) {
+    double sum = 0;
+    const int32_t end = std::min(n, (c + 1) * sum_chunk);
+    for (int32_t i = c * sum_chunk; i < end; ++i) sum += value(i);
+    partial[std::size_t(c)] = sum;
+  }
+  double total = 0;
+  for (int32_t c = 0; c < chunks; ++c) total += partial[std::size_t(c)];
+  return total;
 }
 
 inline void set_threads(int n) {

@@ -29,6 +29,18 @@ npy::RecordTable make_body_table() {
                            {"contact_fx", 'f'}, {"contact_fy", 'f'}});
 }
 
+npy::RecordTable make_fluid_table() {
+  return npy::RecordTable({{"t", 'f'}, {"mass", 'f'}, {"momentum_x", 'f'}, {"momentum_y", 'f'},
+                           {"kinetic_energy", 'f'}, {"max_speed", 'f'}, {"mean_density", 'f'}, {"min_density", 'f'},
+                           {"max_density", 'f'}});
+}
+
+void record_fluid(const Simulation& sim, npy::RecordTable& table) {
+  const FluidMonitor m = sim.monitor();
+  table.append({sim.time(), m.mass, m.momentum.x, m.momentum.y, m.kinetic_energy, m.max_speed, m.mean_density,
+                m.min_density, m.max_density});
+}
+
 void record_bodies(const Simulation& sim, npy::RecordTable& table) {
   const auto& bodies = sim.bodies();
   for (std::size_t k = 0; k < bodies.size(); ++k) {
@@ -126,7 +138,7 @@ const char* signal_name(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? 
 
 // ---- checkpoint payload ----------------------------------------------------------------------
 // [case JSON] [Simulation::save_state] [driver state: next record, snapshot and
-// checkpoint times, wall seconds and resumes so far, the bodies and snapshots tables]
+// checkpoint times, wall seconds and resumes so far, the bodies, fluid and snapshots tables]
 
 std::filesystem::path checkpoint_path(const RunSettings& s) { return s.out / "checkpoint.bin"; }
 
@@ -249,6 +261,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
   const StopSignals signals;  // from here on SIGINT / SIGTERM stop the run after its current step
   const auto start = Clock::now();
   npy::RecordTable bodies = make_body_table();
+  npy::RecordTable fluid = make_fluid_table();
   npy::RecordTable snapshots({{"index", 'i'}, {"step", 'l'}, {"t", 'f'}});
   double next_record = settings.output_interval;
   double next_snapshot = settings.snapshot_interval > 0 ? settings.snapshot_interval : INFINITY;
@@ -265,6 +278,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
     wall_seconds_before = in.get<double>();
     resumes = in.get<int64_t>() + 1;
     get_table(in, bodies, "the bodies table");
+    get_table(in, fluid, "the fluid table");
     get_table(in, snapshots, "the snapshots table");
     if (!in.at_end()) in.fail("has trailing bytes (written by another engine version?)");
     // The checkpoint interval may change on a resume; the next one is counted from here then.
@@ -297,6 +311,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
   const auto write_tables = [&] {
     snapshots.write(settings.out / "snapshots.npy");
     bodies.write(settings.out / "bodies.npy");
+    fluid.write(settings.out / "fluid.npy");
   };
   std::optional<vtk::SnapshotSeries> vtk_series;
   if (settings.vtk) vtk_series.emplace(settings.out / "vtk");
@@ -322,6 +337,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
     out.put(wall_seconds());
     out.put(resumes);
     put_table(out, bodies);
+    put_table(out, fluid);
     put_table(out, snapshots);
     write_checkpoint_file(checkpoint_path(settings), out);
   };
@@ -331,6 +347,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
     fs::remove(checkpoint_path(settings));  // a stale one from an overwritten run
     write_run();
     record_bodies(sim, bodies);
+    record_fluid(sim, fluid);
     snapshot();
   } else {
     write_run();
@@ -344,6 +361,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
       sim.step();
       if (sim.time() >= next_record || sim.time() >= settings.t_end) {
         record_bodies(sim, bodies);
+        record_fluid(sim, fluid);
         // An interval of 0 records every step: next_record stays at or below the time.
         if (settings.output_interval > 0)
           while (next_record <= sim.time()) next_record += settings.output_interval;

@@ -5,6 +5,9 @@
 //   OUT/bodies.npy      structured array, one row per body per record: t [s], body, x, y [m],
 //                       theta [rad], vx, vy [m/s], omega [rad/s], fx, fy [N/m], torque [N],
 //                       contact_fx, contact_fy [N/m]
+//   OUT/fluid.npy       structured array, one row per record (with bodies.npy's): t [s], mass
+//                       [kg/m], momentum_x, momentum_y [kg/s], kinetic_energy [J/m], max_speed
+//                       [m/s], mean_density, min_density, max_density [kg/m^3] over the fluid
 //   OUT/snapshots.npy   structured array, one row per snapshot: index, step, t [s]
 //   OUT/snapshots/particles_NNNNNN.npy  structured array, one row per particle: id, kind,
 //                       owner, x, y [m], vx, vy [m/s], rho [kg/m^3], p [Pa]

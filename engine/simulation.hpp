@@ -52,6 +52,7 @@ struct FluidMonitor {
   Vec2 momentum{};            // [kg/s]
   double kinetic_energy = 0;  // [J/m]
   double max_speed = 0;       // [m/s]
+  double mean_density = 0;    // average of rho over the fluid particles [kg/m^3]
   double min_density = 0, max_density = 0;
 };
 
@@ -193,8 +194,12 @@ class Simulation {
   // Throws for a zero or non-finite dt, naming the closest pair: std::invalid_argument before the
   // first step (the layout is bad), BlowUpError after.
   [[noreturn]] void refuse_time_step(double vmax2) const;
-  // r^{n+1} = r^n + dt V^{n+1} for the fluid (eq. 28); returns V_max^2 over the fluid.
-  double advect_fluid();
+  // The factor that brings the fluid's total volume sum m/rho back to its initial value
+  // (FluidParameters::hold_fluid_volume; 1 when off). The first call records that value.
+  double fluid_volume_correction();
+  // r^{n+1} = r^n + dt V^{n+1} for the fluid (eq. 28), rho and P scaled by `density_factor`;
+  // returns V_max^2 over the fluid.
+  double advect_fluid(double density_factor);
   // Bodies to X^{n+1}, their particles with them, everything wrapped into periodic boxes.
   void move_bodies_and_wrap();
   void check_state() const;
@@ -242,6 +247,7 @@ class Simulation {
   std::vector<IbTarget> ib_targets_;
   Stage current_stage_ = Stage::predictor;
 
+  double fluid_volume_target_ = 0;  // sum m/rho of the fluid at the first step (0: not yet taken)
   double time_ = 0;
   double dt_ = 0;
   double min_pair_distance_ = 0;

@@ -113,6 +113,7 @@ void Simulation::save_state(CheckpointWriter& out) const {
     }
   }
   for (const auto& b : bodies_) put_body(out, b);
+  out.put(fluid_volume_target_);
   out.put(time_);
   out.put(dt_);
   out.put(min_pair_distance_);
@@ -168,6 +169,7 @@ void Simulation::load_state(CheckpointReader& in) {
   }
   std::vector<RigidBody> bodies = bodies_;
   for (auto& b : bodies) get_body(in, b);
+  const auto fluid_volume_target = in.get<double>();
   const auto time = in.get<double>();
   const auto dt = in.get<double>();
   const auto min_pair_distance = in.get<double>();
@@ -177,6 +179,7 @@ void Simulation::load_state(CheckpointReader& in) {
   const auto neighbour_builds = in.get<int64_t>();
   store_ = std::move(restored);
   bodies_ = std::move(bodies);
+  fluid_volume_target_ = fluid_volume_target;
   time_ = time;
   dt_ = dt;
   min_pair_distance_ = min_pair_distance;

@@ -138,17 +138,35 @@ void Simulation::refuse_time_step(double vmax2) const {
   throw BlowUpError(msg.str());
 }
 
-double Simulation::advect_fluid() {
+double Simulation::fluid_volume_correction() {
+  if (!params_.hold_fluid_volume) return 1;
+  const auto kind = store_[core_.kind];
+  const auto mass = store_[core_.mass], rho = store_[core_.rho];
+  const double volume =
+      ordered_sum(store_.size(), [&](int32_t i) { return is_fluid(kind[i]) ? mass[i] / rho[i] : 0.0; });
+  if (fluid_volume_target_ == 0) fluid_volume_target_ = volume;
+  // sum m / (k rho) = target for k = volume / target; a NaN density stays NaN for check_state.
+  return volume > 0 ? volume / fluid_volume_target_ : 1;
+}
+
+double Simulation::advect_fluid(double density_factor) {
   const int32_t n = store_.size();
   const double dt = dt_;
   const auto kind = store_[core_.kind];
   auto x = store_[core_.x], y = store_[core_.y];
   const auto vx = store_[core_.vx], vy = store_[core_.vy];
+  auto rho = store_[core_.rho], p = store_[core_.p];
+  const bool rescale = density_factor != 1;
+  const double c2 = params_.c * params_.c, rho0 = params_.rho0, p0 = params_.p0;
 #pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (!is_fluid(kind[i])) continue;
     x[i] += dt * vx[i];  // eq. 28
     y[i] += dt * vy[i];
+    if (rescale) {  // docs/method.md §5: the total volume held
+      rho[i] *= density_factor;
+      p[i] = p0 + c2 * (rho[i] - rho0);  // eq. 3
+    }
   }
   // V_max over fluid particles, the same bits on any thread count (NaN if a velocity is NaN).
   return parallel_max(n, 0.0, [&](int32_t i) { return is_fluid(kind[i]) ? vx[i] * vx[i] + vy[i] * vy[i] : 0.0; });
@@ -226,9 +244,10 @@ void Simulation::step() {
     pending_vmax2_ = max_speed_squared();  // now: the boundary kinematics change the velocities
     dt_pending_ = true;
   }
+  if (params_.hold_fluid_volume && fluid_volume_target_ == 0) fluid_volume_correction();  // the initial volume
   run_stage(Stage::predictor);
   run_stage(Stage::corrector);
-  shift_fluid(advect_fluid());
+  shift_fluid(advect_fluid(fluid_volume_correction()));
   move_bodies_and_wrap();
   time_ += dt_;
   ++steps_;
@@ -247,6 +266,7 @@ FluidMonitor Simulation::monitor() const {
   const int32_t n = store_.size();
   const auto kind = store_[core_.kind];
   const auto mass = store_[core_.mass], vx = store_[core_.vx], vy = store_[core_.vy], rho = store_[core_.rho];
+  int64_t fluid = 0;
   // Serial, in particle order: the same sums on any thread count.
   for (int32_t i = 0; i < n; ++i) {
     if (!is_fluid(kind[i])) continue;
@@ -258,7 +278,10 @@ FluidMonitor Simulation::monitor() const {
     m.max_speed = std::max(m.max_speed, std::sqrt(v2));
     m.min_density = std::min(m.min_density, rho[i]);
     m.max_density = std::max(m.max_density, rho[i]);
+    m.mean_density += rho[i];
+    ++fluid;
   }
+  if (fluid > 0) m.mean_density /= double(fluid);
   return m;
 }
 
