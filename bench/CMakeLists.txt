@@ -4,5 +4,6 @@ file(GLOB IBSPH_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benc
 foreach(src ${IBSPH_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE ibsph_engine benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ibsph_engine benchmark::benchmark ibsph_warnings)
+  target_compile_definitions(${name} PRIVATE IBSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

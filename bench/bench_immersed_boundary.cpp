@@ -8,6 +8,8 @@
 #include <cmath>
 #include <memory>
 
+#include "engine/case_builder.hpp"
+#include "engine/case_reader.hpp"
 #include "engine/simulation.hpp"
 #include "engine/parallel.hpp"
 
@@ -18,30 +20,11 @@ using namespace ibsph;
 // method: the IB method (the lattice fills the body) or, for comparison, the direct method (body
 // particles, the lattice cut out).
 std::unique_ptr<Simulation> make_falling_cylinder(int sweeps, BodyMethod method = BodyMethod::immersed_boundary) {
-  const double dx = 1e-4, width = 0.02, height = 0.06, radius = 0.00125;
-  FluidParameters p;
-  p.dx0 = dx;
-  p.rho0 = 1000;
-  p.mu = 0.01;
-  p.c = 1.0;
-  p.shifting = ShiftingLaw::fickian;  // the scenario's default law, A = 2
-  p.fickian_a = 2;
-  p.gravity = {0, -9.81};
-  p.body_method = method;
-  p.ib_sweeps = sweeps;
-  auto sim = std::make_unique<Simulation>(p, SearchDomain{-dx, width + dx, -dx, height + dx, false, false});
-  const int32_t wall = sim->add_wall({});
-  sim->add_wall_segment(wall, {0, 0}, {width, 0}, {0, 1});
-  sim->add_wall_segment(wall, {0, height}, {width, height}, {0, -1});
-  sim->add_wall_segment(wall, {0, dx}, {0, height - dx}, {1, 0});
-  sim->add_wall_segment(wall, {width, dx}, {width, height - dx}, {-1, 0});
-  sim->add_body(std::make_shared<Circle>(radius), 1250, BodyState{{0.01, 0.04}});
-  const auto nx = std::lround(width / dx), ny = std::lround(height / dx);
-  for (long a = 1; a < nx; ++a)
-    for (long b = 1; b < ny; ++b) {
-      const Vec2 q{double(a) * dx, double(b) * dx};
-      if (method == BodyMethod::immersed_boundary || !sim->inside_any_body(q, 0.5 * dx)) sim->add_fluid_particle(q);
-    }
+  // The paper's case at its resolution (dx0 = 1e-4 m, 1.2e5 particles), from its case file.
+  json c = load_case_file(std::string(IBSPH_SOURCE_DIR) + "/scenarios/falling_cylinder/case.json");
+  set_path(c, "solid.method", std::string(choice_names(method)[std::size_t(method)]));
+  set_path(c, "solid.ib.sweeps", sweeps);
+  auto sim = build_simulation(read_case(c, "falling_cylinder"));
   // A few steps so the body moves and the forcing is non-trivial; then the pipeline once, so every
   // input of the IB pass is computed.
   for (int s = 0; s < 3; ++s) sim->step();

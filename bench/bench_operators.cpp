@@ -1,7 +1,7 @@
 // Google Benchmark of the SPH operator passes (issue 3): each pass alone on a jittered lattice of
 // 1.2e5 particles (346 x 346, +-0.25 dx, volumes +-10 %, periodic in x, walls in y, h = 2.6 dx):
 // renormalisation B, Bh (eqs. 5, 7), gradient / vector gradient / divergence / G (eq. 4, eq. 9,
-// DESIGN 3.4), Laplacian / vector Laplacian / eq. 10 (eq. 6), and the stage-6 trio (vector
+// docs/method.md §5.2), Laplacian / vector Laplacian / eq. 10 (eq. 6), and the stage-6 trio (vector
 // Laplacian of V + eq. 10 + eq. 9) as three passes and as one fused pass.
 //
 // Args: threads (OpenMP, 1 or 2), simd (1 = xsimd loop, 0 = scalar loop). items = neighbour
@@ -193,7 +193,7 @@ void BM_stage6_fused(benchmark::State& state) {
   });
 }
 
-// The engine's two fused stage passes (DESIGN 3.10 as the pipeline runs it).
+// The engine's two fused stage passes (passes 3 and 6 of docs/method.md §12.2, as the pipeline runs them).
 void BM_first_pass_fused(benchmark::State& state) {  // B, Bh, <grad V>, <lap V>
   static Field tb[8];  // its own outputs: B, Bh, <lap V> (the gradient goes to out1..4)
   static aligned_vector<uint8_t> tf;

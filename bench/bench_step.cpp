@@ -17,6 +17,7 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include "engine/case_builder.hpp"
 #include "engine/simulation.hpp"
 #include "engine/parallel.hpp"
 
@@ -37,11 +38,7 @@ std::unique_ptr<Simulation> make_box(int32_t total_particles) {
   p.shifting = ShiftingLaw::fickian;  // the scenarios' default law, A = 2
   p.fickian_a = 2;
   auto sim = std::make_unique<Simulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
-  const int32_t wall = sim->add_wall({});
-  sim->add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
-  sim->add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
-  sim->add_wall_segment(wall, {0, dx}, {0, side - dx}, {1, 0});
-  sim->add_wall_segment(wall, {side, dx}, {side, side - dx}, {-1, 0});
+  add_box_walls(*sim, DomainSpec{{0, side}, {0, side}}, WallSpec{});  // closed, corners on bottom and top
   const double u = 0.05;
   for (int32_t a = 1; a < n_side; ++a)
     for (int32_t b = 1; b < n_side; ++b) {

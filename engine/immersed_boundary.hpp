@@ -1,10 +1,11 @@
 #pragma once
-// The immersed-boundary coupling of rigid bodies (DESIGN 3.8, paper eqs. 18-25).
+// The immersed-boundary coupling of rigid bodies (docs/method.md §9, paper eqs. 18-25).
 //
-// Each body carries a ring of markers k on its surface (body-frame positions at spacing about
-// dx0, each with its area share dS_k, the surface length it represents); the markers move
+// Each body carries a ring of markers k just inside its surface (body-frame positions at spacing
+// about dx0, retracted along the normal by ib_marker_retraction_dx0, §9.2; each with its area
+// share dS_k, the surface length it represents); the markers move
 // rigidly with the body. Fluid fills the body. Once per step (positions held at r^n through both
-// stages, DESIGN 3.9) build() places the markers, gathers each marker's fluid particles from the
+// stages, §10.3) build() places the markers, gathers each marker's fluid particles from the
 // Morton-ordered cell grid (NeighbourSearch::particles_near), numbers the forced fluid particles
 // ("rows", ascending particle index), lays out the interpolation list (lanes: markers) and its
 // transpose, the spreading list (lanes: rows), computes W_kj once, and lists each body's inside
@@ -13,7 +14,7 @@
 //   V*_j = base_j + dt a_j             the stage velocity without the body (rates of this stage)
 //   repeat `sweeps` times (1 = the paper; more = multi-direct forcing, beyond the paper):
 //     V_k  = sum_j c_kj V*_j                         (eq. 20)
-//     f_k  = (V^d_k - V_k) / dt,  V^d_k = V_b + Omega_b x R_k        (eq. 21, DESIGN 3.8 [choice])
+//     f_k  = (V^d_k - V_k) / dt,  V^d_k = V_b + Omega_b x R_k        (eq. 21, §9.4 [choice])
 //     a_j += sum_k F_kj / m_j,  F_kj = m_j c_kj f_k;  V*_j += dt sum_k F_kj / m_j   (eqs. 22-24)
 //     F_k += -sum_j F_kj                                                          (eq. 25)
 //   the accumulated forcing is added to the fluid acceleration (so the stage update gives eq. 24)

@@ -1,8 +1,3 @@
-// GCC 12 false positive in its AVX-512 headers (GCC bug 105593), see kernels/renormalisation.cpp.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
 #include "engine/neighbour_search.hpp"
 
 #include <algorithm>

@@ -150,11 +150,11 @@ double min_over_block_ranges(int32_t n_blocks, Fn&& fn) {
 
 // The largest value(i) over [0, n) (init if n = 0), NaN if any is NaN, on the threads of the
 // particle loops. A largest value of zero is returned as +0. Reductions in the engine are either
-// exact like this one (max, min) or done serially in particle order (sums): none depends on the
-// thread count. Each thread's share is a SIMD max reduction, with NaNs tracked apart (the
-// comparison that vectorises drops them); nan_max, which does not vectorise, only combines the
-// threads' results. [measured, perf on the Couette case] The three per-step uses took 2.5 % of
-// a step with nan_max in the loop.
+// exact like this one (max, min) or sums in a fixed order (ordered_sum below, or serial loops):
+// none depends on the thread count. Each thread's share is a SIMD max reduction, with NaNs
+// tracked apart (the comparison that vectorises drops them); nan_max, which does not vectorise,
+// only combines the threads' results. [measured, perf on the Couette case] The three per-step
+// uses took 2.5 % of a step with nan_max in the loop.
 template <class Fn>
 double parallel_max(int32_t n, double init, Fn&& value) {
   double result = init;

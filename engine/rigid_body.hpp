@@ -1,10 +1,10 @@
 #pragma once
-// Rigid bodies (DESIGN 3.7): shape, mass properties, state, and the body-wall contact force.
+// Rigid bodies (docs/method.md §8): shape, mass properties, state, and the body-wall contact force.
 //
 // A body is a shape (behind the BodyShape interface: circles now; a polygon or a signed-distance
 // shape can implement it later) with a density; its state is the centre position, angle and
 // their rates. Bodies are advanced by the same predictor-corrector as the fluid (eqs. 14-15,
-// DESIGN 3.9): M dV/dt = f_b + (M - rho_f A) g, I dOmega/dt = m_b.
+// §10.2): M dV/dt = f_b + (M - rho0 A) g + f_contact, I dOmega/dt = m_b.
 #include <memory>
 #include <vector>
 

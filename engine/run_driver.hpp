@@ -1,5 +1,5 @@
 #pragma once
-// Runs a built case to its end time and writes the output folder (DESIGN 5):
+// Runs a built case to its end time and writes the output folder, docs/engine.md (outputs):
 //   OUT/run.json        the resolved case (`case`), engine version, status, and for the whole run
 //                       the keys `particles`, `steps` and `wall_seconds`
 //   OUT/bodies.npy      structured array, one row per body per record: t [s], body, x, y [m],

@@ -76,7 +76,7 @@ int32_t Simulation::append_particle(ParticleKind kind, int32_t owner, Vec2 posit
   store_[core_.vy][i] = velocity.y;
   store_[core_.p][i] = pressure;
   store_[core_.rho][i] = params_.rho0 + (pressure - params_.p0) / (params_.c * params_.c);  // eq. 3
-  store_[core_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;  // volume dx0^2 (DESIGN 3.11)
+  store_[core_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;  // volume dx0^2 (docs/method.md §13.1)
   store_[core_.kind][i] = static_cast<uint8_t>(kind);
   store_[core_.owner][i] = owner;
   store_[core_.id][i] = i;

@@ -82,7 +82,7 @@ void Simulation::pass_boundary_kinematics() {
   // Walls move with a constant prescribed velocity: velocity set, acceleration zero. Body
   // particles follow their body rigidly at the stage's velocity; their acceleration is the body's
   // predicted one (its last computed acceleration), linear + angular + centripetal (eq. 13).
-  // Positions are held at r^n through the step (DESIGN 3.9).
+  // Positions are held at r^n through the step (docs/method.md §10.3).
   const int32_t n = store_.size();
   const auto kind = store_[core_.kind];
   const auto owner = store_[core_.owner];
@@ -129,7 +129,7 @@ void Simulation::pass_body_forces() {
       b.angular_acceleration = 0;
       continue;
     }
-    const Vec2 net_weight = (mass - params_.rho0 * b.shape->area()) * params_.gravity;  // DESIGN 3.5
+    const Vec2 net_weight = (mass - params_.rho0 * b.shape->area()) * params_.gravity;  // §8.2, §6.2
     b.acceleration = (1.0 / mass) * (b.force + net_weight + b.contact_force);  // eq. 14
     b.angular_acceleration = b.torque / b.inertia();                            // eq. 15
   }
@@ -163,10 +163,11 @@ void Simulation::direct_body_forces() {
 }
 
 void Simulation::pass_immersed_boundary() {
-  // DESIGN 3.10 step 8. The stage starts from V^n: the current velocity in the predictor, the
-  // kept one in the corrector. [choice] The markers' target V^d is the body's predicted velocity
-  // for this stage, V_b^n + dt a_b with a_b its last computed acceleration (the prediction eq. 13
-  // uses), so that it is at the same time level as the fluid's stage velocity V*_j = V^n_j + dt a_j.
+  // Pass 8 of docs/method.md §12.2, the forcing of §9.4. The stage starts from V^n: the current
+  // velocity in the predictor, the kept one in the corrector. [choice] The markers' target V^d is
+  // the body's predicted velocity for this stage, V_b^n + dt a_b with a_b its last computed
+  // acceleration (the prediction eq. 13 uses), so that it is at the same time level as the fluid's
+  // stage velocity V*_j = V^n_j + dt a_j.
   if (ib_.empty()) return;
   const bool corrector = current_stage_ == Stage::corrector;
   ib_targets_.resize(bodies_.size());
@@ -198,9 +199,9 @@ void Simulation::pass_volumes() {
 }
 
 void Simulation::pass_renormalised_velocity_derivatives() {
-  // DESIGN 3.10 steps 2, 3 and the velocity part of 6 in one pair loop: B, Bh (eqs. 5, 7),
-  // <grad V> (eq. 4) and <lap V> (eq. 6). <lap V> does not depend on the pressure and is needed
-  // before it, by the boundary pressure (eq. 13).
+  // Pass 3 of docs/method.md §12.2, one pair loop (§4.5): B, Bh (eqs. 5, 7), <grad V> (eq. 4)
+  // and <lap V> (eq. 6). <lap V> does not depend on the pressure and is needed before it, by the
+  // boundary pressure (eq. 13; §12.3).
   const auto ctx = pair_context_with_records(store_[core_.vx]);
   const kernels::RenormalisedVelocityDerivativesOut out{
       {{store_[bxx_], store_[bxy_], store_[byy_]}, {store_[bhxx_], store_[bhxy_], store_[bhyy_]}, store_[renorm_flags_]},
@@ -298,7 +299,7 @@ void Simulation::pass_rates() {
       ax[i] = ay[i] = drho[i] = 0;
       continue;
     }
-    // Momentum (DESIGN 3.5): dV/dt = -G + (mu / rho) <lap V> + b.
+    // Momentum (docs/method.md §6.1): dV/dt = -G + (mu / rho) <lap V> + b.
     ax[i] = -gx[i] + mu / rho[i] * lx[i] + bx;
     ay[i] = -gy[i] + mu / rho[i] * ly[i] + by;
     // Modified continuity, eq. 8: drho/dt = -rho [div V + dt (<div <grad P/rho>> - <div grad P/rho>)].
@@ -332,7 +333,7 @@ void Simulation::update_stage(Stage stage) {
     }
     p[i] = p0 + c2 * (rho[i] - rho0);  // eq. 3
   }
-  // Bodies, the same predictor-corrector on velocities (DESIGN 3.9).
+  // Bodies, the same predictor-corrector on velocities (§10.2).
   for (auto& b : bodies_) {
     if (b.fixed) {  // prescribed motion: velocities stay as given
       b.state_n = b.state;

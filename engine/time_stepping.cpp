@@ -25,7 +25,7 @@ void Simulation::prepare_step() {
 
 bool Simulation::prepare_lists() {
   const bool built_here = refresh_neighbour_lists();
-  if (!ib_.empty()) {  // marker-fluid pairs at r^n, held through both stages (DESIGN 3.9)
+  if (!ib_.empty()) {  // marker-fluid pairs at r^n, held through both stages (docs/method.md §9.3, §10.3)
     ib_.build(search_, store_[core_.x], store_[core_.y], store_[core_.kind], store_.size(), bodies_, kernel_);
   }
   prepared_ = true;
@@ -94,7 +94,7 @@ double Simulation::max_speed_squared() const {
   const auto vx = store_[core_.vx];
   const auto vy = store_[core_.vy];
   double vmax2 = parallel_max(store_.size(), 0.0, [&](int32_t i) { return vx[i] * vx[i] + vy[i] * vy[i]; });
-  for (const auto& b : bodies_) {  // bodies too (DESIGN 3.11): with the IB method they have no particles
+  for (const auto& b : bodies_) {  // bodies too (docs/method.md §10.5): with the IB method they have no particles
     const double v = norm(b.state.velocity) + std::abs(b.state.angular_velocity) * b.shape->bounding_radius();
     vmax2 = std::max(vmax2, v * v);
   }

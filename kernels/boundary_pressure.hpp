@@ -1,11 +1,11 @@
 #pragma once
 // Pressure of boundary particles (walls, and body surfaces in the direct method) from the
-// wall-normal momentum balance, eq. 13 (DESIGN 3.6):
+// wall-normal momentum balance, eq. 13 (docs/method.md §7.5):
 //   P_i = [ sum_j omega_j P_j / rhobar_ij (B_i . grad W_ij) . n_i - rhs_i ]
 //         / [ sum_j omega_j / rhobar_ij (B_i . grad W_ij) . n_i ],
 //   rhs_i = (-a_i + nu <lap V>_i + b) . n_i,
 // j over the fluid neighbours of i and over the boundary neighbours on a FACING surface
-// (n_i . n_j < facing_cos), the latter with their lagged pressure [choice, DESIGN 3.6]. Boundary
+// (n_i . n_j < facing_cos), the latter with their lagged pressure [choice, §7.6]. Boundary
 // neighbours on i's own surface lie along it, where (B_i . grad W_ij) . n_i is small, and are left
 // out. A facing surface is another boundary across a narrow gap (a body settling on a wall): as the
 // fluid is squeezed out, the facing particles become the only neighbours in the normal direction,
@@ -13,7 +13,7 @@
 // +460 Pa, body -110 Pa across a fluid-free gap of 1.13 dx0, then a blow-up). rhobar uses the
 // lagged rho_i; b is the uniform body force on the fluid (eq. 11 with a body force; zero in the
 // paper's cases). The viscous term nu <lap V>_i at the boundary particle is the kernel-weighted
-// (Shepard) average of its fluid neighbours' <lap V> (DESIGN 3.12: the one-sided Fatehi-Manzari
+// (Shepard) average of its fluid neighbours' <lap V> (§7.5: the one-sided Fatehi-Manzari
 // Laplacian at the boundary particle itself was unstable).
 // A boundary particle with neither fluid nor facing neighbours gets the background pressure p0.
 #include <cstdint>

@@ -1,15 +1,8 @@
 // Consistent first derivatives (paper eq. 4; eq. 9 as the divergence of G; G itself per
-// DESIGN 3.4) and Fatehi-Manzari second derivatives (eqs. 6 and 10), plus the fused stage-6 pass.
-// Formulas in derivatives.hpp. Every pass is a struct with start / pair / finish run by
+// docs/method.md §5.2) and Fatehi-Manzari second derivatives (eqs. 6 and 10), plus the fused
+// stage-6 pass. Formulas in derivatives.hpp. Every pass is a struct with start / pair / finish run by
 // detail::run_blocks, once with T = batch_d (one SIMD lane per particle of a block) and once with
 // T = double (the scalar reference loop).
-// GCC 12 false positive in its own AVX-512 headers (_mm512_undefined_* self-initialisation,
-// GCC bug 105593, fixed in GCC 13) fires on every inlined xsimd AVX-512 call, as
-// -Wmaybe-uninitialized or, depending on inlining, -Wuninitialized.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
 #include "kernels/derivatives.hpp"
 
 namespace ibsph::kernels {
@@ -146,7 +139,7 @@ struct DivergencePass {
   }
 };
 
-// ---- G = <grad P / rho> (DESIGN 3.4) -----------------------------------------------------------
+// ---- G = <grad P / rho> (docs/method.md §5.2) --------------------------------------------------
 struct PressureGradientPass {
   detail::Geometry g;
   SymPtrs b;

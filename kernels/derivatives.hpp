@@ -1,6 +1,6 @@
 #pragma once
 // Consistent SPH first and second derivatives as pair passes over neighbour blocks
-// (paper eqs. 4, 6, 9, 10; DESIGN 3.2-3.4). B and Bh come from kernels/renormalisation.hpp.
+// (paper eqs. 4, 6, 9, 10; docs/method.md §3-§5). B and Bh come from kernels/renormalisation.hpp.
 // With grad W_ij = F r_ij and e_ij (x) grad W_ij = F r_ij (x) r_ij / r_ij:
 //
 // First derivatives (eq. 4), exact for linear fields:
@@ -8,13 +8,14 @@
 //   vector_gradient    the same per component; (grad u)_ab = d u_b / d x_a
 //   divergence         trace of vector_gradient; applied to G it is eq. 9, <div G>_i
 //   pressure_gradient  G_i = <grad P / rho>_i = B_i . sum_j omega_j F r_ij (P_j - P_i) / rhobar_ij,
-//                      rhobar_ij = (rho_i + rho_j) / 2   (DESIGN 3.4 [choice], the form of eq. 13)
+//                      rhobar_ij = (rho_i + rho_j) / 2   (§5.2 [choice], §5.5; the form of eq. 13)
 // Second derivatives (eq. 6), exact for quadratic fields (given the eq. 4 gradient as input):
 //   laplacian          <lap u>_i = Bh_i : sum_j 2 omega_j F (r_ij (x) r_ij / r_ij^2)
 //                                              (u_i - u_j - r_ij . <grad u>_i)
 //   vector_laplacian   the same per component, with the vector gradient
 //   pressure_laplacian eq. 10: u_i - u_j -> (P_i - P_j) / rhobar_ij and <grad u>_i -> G_i
-//   second_derivatives_fused  stage 6 of the pipeline (DESIGN 3.10) in one pair loop:
+//   second_derivatives_fused  in one pair loop (tests and benchmarks; the pipeline of
+//                      docs/method.md §12.2 runs <lap V> in pass 3 and eqs. 10, 9 in pass 6):
 //                      vector_laplacian(V), pressure_laplacian(P, rho, G), divergence(G)
 // 1 / r_ij^2 is masked to 0 for the self/padding pairs; first derivatives need no mask
 // (r_ij = 0 there). Outputs are written for every lane of the blocks in the range, padding

@@ -2,11 +2,6 @@
 // struct with start / pair / finish run by run_lists, once with T = batch_d (one SIMD lane per
 // target of a block) and once with T = double (the scalar reference loop, same entries in the
 // same order).
-// GCC 12 false positive in its own AVX-512 headers (see derivatives.cpp).
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
 #include "kernels/immersed_boundary.hpp"
 
 namespace ibsph::kernels {

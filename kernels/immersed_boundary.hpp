@@ -1,8 +1,8 @@
 #pragma once
-// Immersed-boundary interpolation and spreading (paper eqs. 20-25, DESIGN 3.8) as pair passes over
+// Immersed-boundary interpolation and spreading (paper eqs. 20-25, docs/method.md §9) as pair passes over
 // marker-fluid pairs.
 //
-// Markers k sit on the body surfaces; the forced fluid particles ("rows" r) are the fluid
+// Markers k sit on (or, retracted, just inside) the body surfaces; the forced fluid particles ("rows" r) are the fluid
 // particles within the kernel support of at least one marker. Both sides are compact arrays
 // (the engine gathers the rows' fields from the particle store), and the pairs come in two lists
 // with the block (ELL) layout of kernels/neighbour_blocks.hpp:
@@ -12,15 +12,15 @@
 // carries `count` (real entries per lane); padding entries hold a valid index and get weight 0
 // from ib_pair_weights, which masks every later pass.
 //
-// Once per step (positions are held at r^n through both stages, DESIGN 3.9):
+// Once per step (positions are held at r^n through both stages, §10.3):
 //   ib_pair_weights   W_kj = W(|r_k - r_j|) for every entry of a list (0 on padding).
 // Per forcing sweep of a stage, with omega_j = m_j / rho_j:
 //   ib_interpolate    s_k = sum_j omega_j W_kj, V_k = sum_j omega_j W_kj V_j / s_k          (eq. 20,
 //                     c_kj = omega_j W_kj / s_k), and the marker's mass share
 //                     mu_k = sum_j m_j c_kj; a marker without fluid gets V_k = 0, 1/s_k = 0, mu_k = 0.
-//   ib_marker_forces  f_k = (V^d_k - V_k) / dt                    (eq. 21, DESIGN 3.8 [choice] sign)
+//   ib_marker_forces  f_k = (V^d_k - V_k) / dt                    (eq. 21, §9.4 [choice] sign)
 //                     g_k = f_k / s_k (what the spreading pass needs),
-//                     F_k = -mu_k f_k = -sum_j F_kj,  F_kj = m_j c_kj f_k     (eqs. 23, 25 as DESIGN 3.8)
+//                     F_k = -mu_k f_k = -sum_j F_kj,  F_kj = m_j c_kj f_k     (eqs. 23, 25 as §9.4)
 //   ib_spread         a_j = sum_k F_kj / m_j = omega_j sum_k W_kj g_k                         (eq. 24)
 // so sum_j m_j a_j = sum_k f_k mu_k = -sum_k F_k: the IB forces on the fluid and on the bodies
 // cancel to round-off. Both pair passes are gathers (the spreading list is the transpose, so no

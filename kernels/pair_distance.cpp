@@ -1,9 +1,4 @@
-// See pair_distance.hpp. GCC 12 false positive in its AVX-512 headers (GCC bug 105593), see
-// renormalisation.cpp.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
+// See pair_distance.hpp.
 #include "kernels/pair_distance.hpp"
 
 #include <algorithm>

@@ -1,13 +1,6 @@
-// Renormalisation tensors B_i (paper eq. 5) and Bh_i (eq. 7, as written in DESIGN 3.3), with the
-// singular / ill-conditioned fallbacks of DESIGN 3.12. See renormalisation.hpp for the
+// Renormalisation tensors B_i (paper eq. 5) and Bh_i (eq. 7, as written in docs/method.md §4.2),
+// with the singular / ill-conditioned fallbacks of §3.2 and §4.3. See renormalisation.hpp for the
 // formulas, the flags and the thresholds.
-// GCC 12 false positive in its own AVX-512 headers (_mm512_undefined_* self-initialisation,
-// GCC bug 105593, fixed in GCC 13) fires on every inlined xsimd AVX-512 call, as
-// -Wmaybe-uninitialized or, depending on inlining, -Wuninitialized.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
 #include "kernels/renormalisation.hpp"
 #include "kernels/renormalisation_solve.hpp"
 

@@ -1,6 +1,7 @@
 #pragma once
-// Renormalisation tensors of the consistent SPH operators (paper eqs. 5 and 7; DESIGN 3.2, 3.3,
-// 3.12), and the pieces every operator pass shares (inputs, field views, the block pair loop).
+// Renormalisation tensors of the consistent SPH operators (paper eqs. 5 and 7; docs/method.md §3,
+// §4, fallbacks §3.2, §4.3), and the pieces every operator pass shares (inputs, field views, the
+// block pair loop).
 //
 //   B_i  = -[ sum_j omega_j r_ij (x) grad W_ij ]^-1                               (eq. 5)
 //   Bh_i solves Bh_i : M_i = -I, M_abcd = Q_abcd + T1_abg B_gh T2_hcd               (eq. 7)
@@ -33,15 +34,15 @@
 //   * bh_fallback: the eq. 7 system K is ill-conditioned, kappa_inf = |K|_inf |K^-1|_inf >=
 //     bh_max_condition (also when det K = 0 or anything is not finite), or, only if
 //     bh_require_positive is set, the solved Bh is not positive definite. Then Bh = b I with
-//     b = -2 / M_aacc (the trace of eq. 7; DESIGN 3.12: the Taylor-Green blow-up traced to this
-//     system). [choice] M_aacc is capped at Q_aacc / 2 = tr A / 2 (Q_aacc = sum omega F r^2 =
+//     b = -2 / M_aacc (the trace of eq. 7; §4.3: a prototype's Taylor-Green blow-up was traced to
+//     this system). [choice] M_aacc is capped at Q_aacc / 2 = tr A / 2 (Q_aacc = sum omega F r^2 =
 //     tr A < 0): b = -2 / min(M_aacc, tr A / 2), so b is at most twice the uncorrected isotropic
 //     value -2 / tr A, and b = 0 only without neighbours. Why: M_aacc = Q_aacc + T1_aag B_gh
 //     T2_hcc, and where eq. 7 is ill-conditioned the correction term can cancel Q_aacc: on the
 //     outermost row of a cloud -2 / M_aacc was measured up to 240, and M_aacc >= 0 (no
 //     positive b at all) in box corners; the cap acts on about 40 % of that row (b then 1.7-6).
 //     In the interior and on the rows next to a wall -2 / M_aacc is 0.85-1.4 and the cap was
-//     never seen to act, so there this is the DESIGN 3.12 fallback as written.
+//     never seen to act, so there this is the uncapped trace fallback (§4.3).
 //   * bh_indefinite: diagnostic only, the exact-path Bh is not positive definite (set whether or
 //     not bh_require_positive makes it a fallback).
 // Neither fallback divides by zero, so it never produces a NaN or an infinity.
@@ -50,8 +51,8 @@
 // outermost of a cut support (a wall row, a corner, next to a layer of wall particles); on the
 // outermost row of a particle cloud (where the wall particles sit) it is about 1e2 to 3e4 and
 // the exact-path Bh is indefinite for nearly every particle (eigenvalues down to about -2e4):
-// exact for quadratics there, but anti-diffusive for anything else (this matches DESIGN 3.12's
-// finding that the one-sided Laplacian at boundary particles was unstable). The default 1e3
+// exact for quadratics there, but anti-diffusive for anything else (this matches the finding of
+// §7.5 that the one-sided Laplacian at boundary particles was unstable). The default 1e3
 // leaves every fluid row next to a wall on the exact path with a margin of about 100 and sends
 // the worst outermost-row (and clustered) particles to the isotropic fallback;
 // bh_require_positive = true sends every indefinite Bh there too.

@@ -1,11 +1,8 @@
 #pragma once
 // The per-particle sums of the renormalisation tensors and their solve (eqs. 5 and 7, with the
-// DESIGN 3.12 fallbacks), shared by the renormalisation pass and the fused first pass of the
-// stage pipeline. Formulas, flags and thresholds are documented in renormalisation.hpp.
-// GCC 12 false positive in its own AVX-512 headers (GCC bug 105593, fixed in GCC 13).
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+// fallbacks of docs/method.md §3.2 and §4.3), shared by the renormalisation pass and the fused
+// first pass of the stage pipeline. Formulas, flags and thresholds are documented in
+// renormalisation.hpp.
 #include <cmath>
 #include <type_traits>
 

@@ -1,9 +1,4 @@
 // B, Bh, <grad V> and <lap V> in one pair loop; see the header for why this is exact.
-// GCC 12 false positive in its AVX-512 headers (GCC bug 105593), see derivatives.cpp.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
 #include "kernels/renormalised_velocity_derivatives.hpp"
 
 #include "kernels/renormalisation_solve.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The first pair pass of every stage (DESIGN 3.10 steps 2, 3 and the velocity part of 6, fused):
+// The first pair pass of every stage (pass 3 of docs/method.md §12.2; the fusion is §4.5):
 // B_i and Bh_i (eqs. 5, 7), <grad V>_i (eq. 4) and <lap V>_i (eq. 6) in one loop over the pairs.
 //
 // Why they fuse: <grad V>_i = B_i . S_i and, with the T1 sum the renormalisation already

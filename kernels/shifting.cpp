@@ -1,8 +1,3 @@
-// GCC 12 false positive in its AVX-512 headers (GCC bug 105593), see derivatives.cpp.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
 #include "kernels/shifting.hpp"
 
 #include <algorithm>
@@ -16,12 +11,12 @@ namespace ibsph::kernels {
 
 namespace {
 
-// [DESIGN 3.12 fix, refined] The wall-ward component of dr along the nearest boundary particle's
-// normal may only bring particle i down to min_wall_distance from the boundary's surface. With
-// this bound at dx0 (the first lattice row's distance), fluid cannot be pushed into a one-layer
-// wall or a corner, and fluid left behind a receding body (its rear) is still shifted back to the
-// surface: removing every wall-ward component made the shifting a ratchet that opened a gap of
-// 1.5-2 dx0 behind a falling cylinder.
+// [docs/method.md §11.4, the wall limit] The wall-ward component of dr along the nearest
+// boundary particle's normal may only bring particle i down to min_wall_distance from the
+// boundary's surface. With this bound at dx0 (the first lattice row's distance), fluid cannot be
+// pushed into a one-layer wall or a corner, and fluid left behind a receding body (its rear) is
+// still shifted back to the surface: removing every wall-ward component made the shifting a
+// ratchet that opened a gap of 1.5-2 dx0 behind a falling cylinder.
 void limit_wallward_shift(const PairContext& ctx, VectorIn normal, double min_wall_distance, int32_t i, int32_t wall,
                           double& sx, double& sy) {
   const double nx = normal.x[wall], ny = normal.y[wall];
@@ -99,7 +94,7 @@ inline int32_t lane_index(const detail::BatchIndex& j, std::size_t l) { return j
 template <class T>
 inline constexpr std::size_t lanes_of = std::is_same_v<T, double> ? 1 : simd_width;
 
-// Fickian shifting (DESIGN 3.12): dr_i = -D sum_j omega_j (1 + R (W_ij / W(dx0))^4) grad_i W_ij,
+// Fickian shifting (docs/method.md §11.3): dr_i = -D sum_j omega_j (1 + R (W_ij / W(dx0))^4) grad_i W_ij,
 // and the nearest boundary neighbour for the wall-ward limit. Self and padding pairs (r = 0) add
 // nothing, because r_ij = 0; pairs beyond the support add nothing, because W = F = 0 there.
 struct FickianShiftingPass {

@@ -3,7 +3,7 @@
 //
 //   dr_i = beta V_max dt sum_j (rbar_i^2 / r_ij^2) e_ij,   rbar_i = mean_j r_ij,
 // over the neighbours within the support, boundary particles included (this keeps fluid off the
-// walls), for fluid particles only. [DESIGN 3.12 fix] Next to a one-layer wall eq. 30 alone pushes
+// walls), for fluid particles only. [§11.4 wall limit] Next to a one-layer wall eq. 30 alone pushes
 // fluid toward the wall (the wall layer is thinner than the fluid's support), so for a fluid
 // particle with a boundary neighbour the wall-ward component of dr along the nearest boundary
 // neighbour's normal is limited so that it cannot bring the particle closer than

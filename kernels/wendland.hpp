@@ -1,5 +1,5 @@
 #pragma once
-// Wendland quintic (C2) kernel in 2D, DESIGN 3.1: support radius h = 2.6 dx0, q = r / h,
+// Wendland quintic (C2) kernel in 2D, docs/method.md §2: support radius h = 2.6 dx0, q = r / h,
 //   W(r) = (7 / (pi h^2)) (1 - q)^4 (1 + 4 q),   W'(r) = dW/dr = -(140 / (pi h^3)) q (1 - q)^3.
 // Passes use F(r) = W'(r) / r = -(140 / (pi h^4)) (1 - q)^3, so that grad_i W_ij = F r_ij needs
 // no division by r and stays finite (and exact) at r = 0. (1 - q) is clamped at 0, so W, W' and

@@ -1,12 +1,15 @@
 # Catch2 v2 suite: unit, consistency/convergence and physics regression tests, one executable,
 # each TEST_CASE registered with CTest.
 find_package(Catch2 2 REQUIRED)
+# Eigen is the tests' independent oracle for the small dense solves of eqs. 5 and 7 (the engine's
+# own are closed forms evaluated lane by lane in its SIMD passes).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(Catch)
 
 file(GLOB IBSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(ibsph_tests main.cpp ${IBSPH_TEST_SOURCES})
 target_include_directories(ibsph_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ibsph_tests PRIVATE ibsph_engine Catch2::Catch2)
+target_link_libraries(ibsph_tests PRIVATE ibsph_engine ibsph_warnings Catch2::Catch2 Eigen3::Eigen)
 target_compile_definitions(ibsph_tests PRIVATE
   IBSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IBSPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
@@ -31,3 +34,12 @@ if(IBSPH_SANITIZE)
   set(IBSPH_TEST_SPEC TEST_SPEC "~[long]~[scenario]~[.]")
 endif()
 catch_discover_tests(ibsph_tests ${IBSPH_TEST_SPEC} PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+
+# The engine as an installed package, used by a program outside the tree (tests/install_example).
+# Not in the sanitizer build (the example is compiled without the sanitizers' runtime).
+if(NOT IBSPH_SANITIZE)
+  add_test(NAME "install: a program outside the tree builds with find_package(ibsph) and runs"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_example/run_install_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties("install: a program outside the tree builds with find_package(ibsph) and runs"
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()

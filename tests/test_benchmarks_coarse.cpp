@@ -63,7 +63,7 @@ TEST_CASE("regression: falling cylinder released 6 dx0 above the bottom settles 
   // The end of the paper's run (t = 0.75-0.8 s at 1e-4 m) in 0.25 s of simulated time: dx0 = 2.5e-4 m,
   // released at rest with a gap of 6 dx0 (beyond the kernel support, 2.6 dx0), it lands at about
   // 0.08 s and must come to rest. At rest the fluid carries no force (no hydrostatic pressure,
-  // DESIGN 3.5), so the contact law F0 ((range - gap)/range)^2 = W with F0 = 10 W, range = 2 dx0
+  // docs/method.md §6.2), so the contact law F0 ((range - gap)/range)^2 = W with F0 = 10 W, range = 2 dx0
   // puts the gap at g* = 2 (1 - sqrt(0.1)) dx0 = 1.3675 dx0: theory. Measured over the last 0.05 s
   // (commit with the facing-surface eq. 13): gap 1.3632-1.3675 dx0, max |vy| 1.6e-4 m/s, fluid force
   // |fy| <= 0.018 W, (fy + contact)/W = 0.9985 on average. The bounds: gap within 0.01 dx0 of g*,

@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "engine/case_builder.hpp"
 #include "engine/simulation.hpp"
 #include "engine/rigid_body.hpp"
 
@@ -20,7 +21,7 @@ TEST_CASE("circle: mass properties and surface samples", "[bodies]") {
   REQUIRE(c.signed_distance({r, 0}) == Approx(0).margin(1e-18));
   REQUIRE(c.signed_distance({0, 0}) == Approx(-r));
   const auto s = c.surface(dx);
-  REQUIRE(s.points.size() == std::size_t(std::lround(2 * std::numbers::pi * r / dx)));  // DESIGN 3.11
+  REQUIRE(s.points.size() == std::size_t(std::lround(2 * std::numbers::pi * r / dx)));  // docs/method.md §7.2
   double length = 0;
   Vec2 normal_sum{};
   for (std::size_t k = 0; k < s.points.size(); ++k) {
@@ -65,18 +66,9 @@ TEST_CASE("a body at rest in fluid at rest, without gravity, stays at rest", "[b
   p.shifting = ShiftingLaw::xu;  // eq. 30
   p.beta = 0.02;
   Simulation sim(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
-  const int32_t wall = sim.add_wall({});
-  sim.add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
-  sim.add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
-  sim.add_wall_segment(wall, {0, dx}, {0, side - dx}, {1, 0});
-  sim.add_wall_segment(wall, {side, dx}, {side, side - dx}, {-1, 0});
+  add_box_walls(sim, DomainSpec{{0, side}, {0, side}}, WallSpec{});  // closed, corners on bottom and top
   sim.add_body(std::make_shared<Circle>(radius), 1000, BodyState{{0.5 * side, 0.5 * side}});
-  const auto n = std::lround(side / dx);
-  for (long a = 1; a < n; ++a)
-    for (long b = 1; b < n; ++b) {
-      const Vec2 q{double(a) * dx, double(b) * dx};
-      if (!sim.inside_any_body(q, 0.5 * dx)) sim.add_fluid_particle(q, {}, p.p0);
-    }
+  fill_fluid(sim, DomainSpec{{0, side}, {0, side}}, {}, {});  // the lattice, at rest, at P0, outside the body
   for (int k = 0; k < 500; ++k) sim.step();
   const auto& body = sim.bodies()[0];
   const double speed = norm(body.state.velocity);

@@ -1,5 +1,5 @@
-// Physics regression tests of the fluid solver with walls (issue 4; DESIGN 3.5, 3.6, 3.9, 3.11,
-// 3.12), all tagged [flows]:
+// Physics regression tests of the fluid solver with walls (issue 4; docs/method.md §6, §7,
+// §10, §11, §13), all tagged [flows]:
 //   * plane Poiseuille start-up (body force between fixed walls) against the transient series
 //     solution of Morris, Fox & Zhu (1997), at N = 25 and N = 50 spacings across the gap;
 //   * Couette start-up (top wall set moving at t = 0) against its series solution, N = 25 and 50;
@@ -102,7 +102,7 @@ double couette_velocity(double y, double t, double gap, double nu, double wall_s
 // ---- channel cases (Poiseuille and Couette) -----------------------------------------------------
 
 // A channel periodic in x between two walls at y = 0 and y = L (one layer of wall particles each,
-// DESIGN 3.11), fluid on the lattice rows y = k dx0, k = 1..N-1, x = (i + 1/2) dx0.
+// docs/method.md §7.2, §13.1), fluid on the lattice rows y = k dx0, k = 1..N-1, x = (i + 1/2) dx0.
 struct ChannelCase {
   int n_across = 25;      // N: lattice spacings across the gap, dx0 = L / N
   int n_along = 12;       // periodic length in dx0; must be >= 2 h / dx0 = 5.2 (minimum image)
@@ -246,7 +246,7 @@ ChannelRun run_couette(int n_across) {
 // * 2 % of the peak speed at N = 25: issue 4's bound. Measured (this solver, Release): max error
 //   over the four times 6.8e-4 (Poiseuille) and 1.3e-3 (Couette) at N = 25, 1.7e-4 and 3.4e-4 at
 //   N = 50, 4.4e-5 and 8.5e-5 at N = 100 ([.flows-fine]): second order (observed 1.96-1.98), in
-//   line with the DESIGN 3.12 prototype (below 0.1 % at N = 20).
+//   line with an early prototype of the scheme (below 0.1 % at N = 20).
 // * the error must fall when the resolution doubles (issue 4): compared on the maximum over all
 //   output times, which the early start-up (largest gradients, t <= 0.11 s) dominates; at steady
 //   state both errors are below 1e-6 and say nothing about the discretisation.
@@ -281,7 +281,7 @@ struct TaylorGreenCase {
   double rho0 = 1;     // [kg/m^3]
   double nu = 0.01;    // [m^2/s], Re = 100
   double c = 10;       // 10 U: Mach 0.1 (the usual WCSPH choice; density fluctuations ~ 1 %)
-  double beta = 0.05;  // DESIGN 3.12: 0.02 let particles cluster, 0.05 worked (1.6 % rate error)
+  double beta = 0.05;  // docs/method.md §11.2: 0.02 let particles cluster, 0.05 worked (1.6 % rate error)
 
   [[nodiscard]] double decay_rate() const { return 16 * pi * pi * nu / (length * length); }
 };
@@ -459,8 +459,8 @@ TEST_CASE("flows: Couette start-up matches the series solution, converging with 
 
 TEST_CASE("flows: Taylor-Green vortex kinetic energy decays at the viscous rate", "[flows]") {
   const TaylorGreenResult r = run_taylor_green(TaylorGreenCase{});
-  // Both 2 % bounds are issue 4's; the DESIGN 3.12 prototype measured a 1.6 % rate error with
-  // beta = 0.05 at this resolution. Measured here: rate error 1.29 %, KE(t_e) error 1.02 % at
+  // Both 2 % bounds are issue 4's; the early prototype of docs/method.md §11.2 measured a 1.6 %
+  // rate error with beta = 0.05 at this resolution. Measured here: rate error 1.29 %, KE(t_e) error 1.02 % at
   // 50 x 50; 0.28 % and 0.16 % at 100 x 100 ([.flows-fine]), so the error is discretisation
   // (about second order), and the margin at 50 x 50 is only 1.5x.
   CHECK(r.rate_error < 0.02);
@@ -481,7 +481,7 @@ TEST_CASE("flows: fluid at rest in a closed box with a background pressure stays
   // enter G and eq. 13), which a zero pressure field would not test. 100 Pa = 0.1 rho0 c^2.
   p.p0 = 100;
   // Fluid at x, y = k dx0, k = 1..n; wall lines at 0 and (n + 1) dx0 (first fluid row dx0 from
-  // the wall, DESIGN 3.11).
+  // the wall, docs/method.md §13.1).
   const double side = (n + 1) * dx0;
   SearchDomain domain{0, side, 0, side, false, false};
   Simulation sim(p, domain);

@@ -326,7 +326,7 @@ TEST_CASE("Wendland quintic: partition of unity, zero gradient sum, support, der
   // The lattice sum is a quadrature of the unit integral of W; its error for this C2 kernel at
   // 2.6 spacings per support is 1.05e-2 (an independent numpy sum gives 1.0104732), falling as
   // the sampling refines (checked below). The 1e-3 level is reached only past h = 4 dx0, so the
-  // engine never relies on sum W V = 1: every operator is renormalised (DESIGN 3.2-3.3).
+  // engine never relies on sum W V = 1: every operator is renormalised (docs/method.md §2-§4).
   REQUIRE(sum_w == Approx(1.0104731521070870).epsilon(1e-12));
   double previous_error = std::abs(sum_w - 1.0);
   for (double ratio : {4.0, 6.0, 8.0}) {

@@ -1,4 +1,4 @@
-// The immersed-boundary coupling (DESIGN 3.8, paper eqs. 18-25), all tagged [ib]:
+// The immersed-boundary coupling (docs/method.md §9, paper eqs. 18-25), all tagged [ib]:
 //   * the kernel passes (pair weights, interpolation, marker forces, spreading): SIMD = scalar
 //     to 1e-13 and both = a brute-force evaluation of the formulas, on random markers over a
 //     jittered periodic cloud (the engine's marker-fluid lists checked against brute force too);
@@ -28,6 +28,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/aligned.hpp"
+#include "engine/case_builder.hpp"
 #include "engine/simulation.hpp"
 #include "engine/immersed_boundary.hpp"
 #include "engine/neighbour_search.hpp"
@@ -298,15 +299,9 @@ std::unique_ptr<Simulation> make_box(const BoxCase& bc) {
   p.ib_marker_retraction_dx0 = 0;  // markers on the surface (the paper)
   const double dx = bc.dx, side = bc.side;
   auto sim = std::make_unique<Simulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
-  const int32_t wall = sim->add_wall({});
-  sim->add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
-  sim->add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
-  sim->add_wall_segment(wall, {0, dx}, {0, side - dx}, {1, 0});
-  sim->add_wall_segment(wall, {side, dx}, {side, side - dx}, {-1, 0});
+  add_box_walls(*sim, DomainSpec{{0, side}, {0, side}}, WallSpec{});  // closed, corners on bottom and top
   sim->add_body(std::make_shared<Circle>(bc.radius), bc.rho_s, BodyState{bc.centre});
-  const auto n = std::lround(side / dx);
-  for (long a = 1; a < n; ++a)
-    for (long b = 1; b < n; ++b) sim->add_fluid_particle({double(a) * dx, double(b) * dx}, {}, p.p0);
+  fill_fluid(*sim, DomainSpec{{0, side}, {0, side}}, {}, {});  // the lattice fills the body too (ib)
   return sim;
 }
 

@@ -1,5 +1,5 @@
 // Tests of the SPH operator passes (issue 3): renormalisation tensors B, Bh (paper eqs. 5, 7),
-// first derivatives (eq. 4, eq. 9, G of DESIGN 3.4) and second derivatives (eqs. 6, 10):
+// first derivatives (eq. 4, eq. 9, G of docs/method.md §5.2) and second derivatives (eqs. 6, 10):
 //   * exactness: linear fields (gradient, divergence, G) and quadratic fields (Laplacians) to
 //     1e-9 relative on jittered lattices with random volumes, at interior points, next to a wall
 //     (one-sided support), in box corners, and across a periodic seam;
@@ -16,6 +16,7 @@
 #include <sstream>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
 #include "engine/aligned.hpp"
@@ -328,7 +329,7 @@ double largest_bh_condition(const Cloud& c, const std::vector<int32_t>& points) 
 
 }  // namespace
 
-// Exact for linear (first derivatives) and quadratic (second derivatives) fields, DESIGN 3.2-3.3.
+// Exact for linear (first derivatives) and quadratic (second derivatives) fields, docs/method.md §3.1, §4.1.
 // Tolerance 1e-9 relative: the schemes are exact in exact arithmetic; the round-off of the
 // Laplacian is about eps |u| / dx^2 times the conditioning of eq. 7, 1e-13 to 1e-11 here.
 // The box is closed, so its edges are wall cuts (particles only at y >= 0 at the bottom):
@@ -787,4 +788,73 @@ TEST_CASE("operators: SIMD and scalar loops agree on 1e5 particles", "[operators
     }
   }
   CHECK(differing == 0);
+}
+
+TEST_CASE("operators: B and Bh equal an independent evaluation of eqs. 5 and 7 with Eigen's solvers", "[operators]") {
+  // The engine solves eq. 5 (a 2x2 inverse) and eq. 7 (a 3x3 system) in closed form, lane by
+  // lane. Here both come from their definitions instead: the sums over a brute-force neighbour
+  // loop, the tensors M_abcd = Q_abcd + T1_abg B_gh T2_hcd assembled index by index, and Eigen's
+  // LU solvers (an implementation the engine shares nothing with). On a jittered lattice away
+  // from the edges both paths are exact arithmetic of the same sums; the difference is round-off
+  // of the sums and of the solves, relative 1e-10 with the system's condition (5-8 there).
+  LatticeSpec spec;
+  spec.nx = spec.ny = 24;
+  spec.dx = 1.0 / 24;
+  Cloud c(spec);
+  const Tensors t = renormalise(c, LoopKind::scalar);
+  const auto x = c.x(), y = c.y();
+  const double h = c.h();
+  int checked = 0;
+  for (int32_t i = 0; i < c.n; ++i) {
+    if (edge_distance(c, x[std::size_t(i)], y[std::size_t(i)]) < 1.2 * h) continue;  // full supports only
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+    double T1[2][2][2] = {}, T2[2][2][2] = {}, Q[2][2][2][2] = {};
+    for (int32_t j = 0; j < c.n; ++j) {
+      const double r[2] = {x[std::size_t(i)] - x[std::size_t(j)], y[std::size_t(i)] - y[std::size_t(j)]};
+      const double rr = std::hypot(r[0], r[1]);
+      if (j == i || rr >= h) continue;
+      const double w = c.volume[std::size_t(j)] * c.kernel.derivative(rr);  // omega_j W'
+      const double e[2] = {r[0] / rr, r[1] / rr};
+      for (int a = 0; a < 2; ++a) {
+        for (int b = 0; b < 2; ++b) {
+          A(a, b) += w * r[a] * e[b];  // omega r (x) grad W, grad W = W' e
+          for (int g = 0; g < 2; ++g) {
+            T1[a][b][g] += w * e[a] * e[b] * e[g];
+            T2[a][b][g] += w * rr * rr * e[a] * e[b] * e[g];
+            for (int d = 0; d < 2; ++d) Q[a][b][g][d] += w * rr * e[a] * e[b] * e[g] * e[d];
+          }
+        }
+      }
+    }
+    const Eigen::Matrix2d B = -A.fullPivLu().inverse();  // eq. 5
+    // Eq. 7: Bh_ab M_abcd = -delta_cd, for the symmetric unknowns (Bh_xx, Bh_xy, Bh_yy).
+    const int pairs[3][2] = {{0, 0}, {0, 1}, {1, 1}};
+    Eigen::Matrix3d K;
+    Eigen::Vector3d rhs;
+    for (int row = 0; row < 3; ++row) {
+      const int cc = pairs[row][0], dd = pairs[row][1];
+      rhs(row) = cc == dd ? -1.0 : 0.0;
+      for (int col = 0; col < 3; ++col) {
+        const int a = pairs[col][0], b = pairs[col][1];
+        double m = Q[a][b][cc][dd];
+        for (int g = 0; g < 2; ++g)
+          for (int k = 0; k < 2; ++k) m += T1[a][b][g] * B(g, k) * T2[k][cc][dd];
+        K(row, col) = (a == b ? 1.0 : 2.0) * m;  // Bh_xy and Bh_yx both multiply M_xy..
+      }
+    }
+    const Eigen::Vector3d bh = K.fullPivLu().solve(rhs);
+    const auto close = [](double got, double want, double scale) { return std::abs(got - want) <= 1e-10 * scale; };
+    const double b_scale = B.cwiseAbs().maxCoeff(), bh_scale = bh.cwiseAbs().maxCoeff();
+    INFO("particle " << i);
+    REQUIRE((t.flags[std::size_t(i)] & (renormalisation_flags::b_singular | renormalisation_flags::bh_fallback)) == 0);
+    CHECK(close(t.bxx[std::size_t(i)], B(0, 0), b_scale));
+    CHECK(close(t.bxy[std::size_t(i)], B(0, 1), b_scale));
+    CHECK(close(t.byy[std::size_t(i)], B(1, 1), b_scale));
+    CHECK(close(t.bhxx[std::size_t(i)], bh(0), bh_scale));
+    CHECK(close(t.bhxy[std::size_t(i)], bh(1), bh_scale));
+    CHECK(close(t.bhyy[std::size_t(i)], bh(2), bh_scale));
+    ++checked;
+  }
+  std::printf("[operators] B and Bh at %d interior particles equal the Eigen evaluation of eqs. 5 and 7 to 1e-10\n", checked);
+  REQUIRE(checked > 100);
 }

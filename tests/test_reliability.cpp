@@ -32,6 +32,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/checkpoint.hpp"
+#include "engine/case_builder.hpp"
 #include "engine/simulation.hpp"
 
 extern char** environ;
@@ -409,18 +410,9 @@ std::unique_ptr<Simulation> small_case(double mu = 0.01) {
   p.beta = 0.02;
   p.gravity = {0, -9.81};
   auto sim = std::make_unique<Simulation>(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
-  const int32_t wall = sim->add_wall({});
-  sim->add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
-  sim->add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
-  sim->add_wall_segment(wall, {0, dx}, {0, side - dx}, {1, 0});
-  sim->add_wall_segment(wall, {side, dx}, {side, side - dx}, {-1, 0});
+  add_box_walls(*sim, DomainSpec{{0, side}, {0, side}}, WallSpec{});  // closed, corners on bottom and top
   sim->add_body(std::make_shared<Circle>(0.00125), 1500, BodyState{{0.45 * side, 0.6 * side}});
-  const auto n = std::lround(side / dx);
-  for (long a = 1; a < n; ++a)
-    for (long b = 1; b < n; ++b) {
-      const Vec2 q{double(a) * dx, double(b) * dx};
-      if (!sim->inside_any_body(q, 0.5 * dx)) sim->add_fluid_particle(q);
-    }
+  fill_fluid(*sim, DomainSpec{{0, side}, {0, side}}, {}, {});  // the lattice, at rest, at P0, outside the body
   // A state field registered by someone else later: the checkpoint must carry it without being told.
   const auto tag = sim->store().add_real("test_tag");
   for (int32_t i = 0; i < sim->store().size(); ++i) sim->store()[tag][i] = 0.5 + i;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/case_builder.hpp"
 #include "engine/simulation.hpp"
 #include "engine/npy_writer.hpp"
 #include "engine/run_driver.hpp"
@@ -146,18 +147,9 @@ TEST_CASE("vtk: a run's particle and body files equal its .npy snapshots and bod
   p.beta = 0.02;
   p.gravity = {0, -9.81};
   Simulation sim(p, SearchDomain{-dx, side + dx, -dx, side + dx, false, false});
-  const int32_t wall = sim.add_wall({});
-  sim.add_wall_segment(wall, {0, 0}, {side, 0}, {0, 1});
-  sim.add_wall_segment(wall, {0, side}, {side, side}, {0, -1});
-  sim.add_wall_segment(wall, {0, dx}, {0, side - dx}, {1, 0});
-  sim.add_wall_segment(wall, {side, dx}, {side, side - dx}, {-1, 0});
+  add_box_walls(sim, DomainSpec{{0, side}, {0, side}}, WallSpec{});  // closed, corners on bottom and top
   sim.add_body(std::make_shared<Circle>(radius), 1250, BodyState{{0.5 * side, 0.6 * side}});
-  const auto n = std::lround(side / dx);
-  for (long a = 1; a < n; ++a)
-    for (long b = 1; b < n; ++b) {
-      const Vec2 q{double(a) * dx, double(b) * dx};
-      if (!sim.inside_any_body(q, 0.5 * dx)) sim.add_fluid_particle(q);
-    }
+  fill_fluid(sim, DomainSpec{{0, side}, {0, side}}, {}, {});  // the lattice, at rest, at P0, outside the body
 
   TempDir dir;
   RunSettings settings;

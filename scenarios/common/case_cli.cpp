@@ -136,6 +136,17 @@ void CaseFlags::common() {
   app_.get_option("--debug-dt-factor")->group("Debug");
 }
 
+void CaseFlags::scenario_numerics() {
+  key("--dx", "numerics.dx0_m");
+  key("--c", "fluid.sound_speed_m_s");
+  key("--shifting", "numerics.shifting.law");
+  key("--beta", "numerics.shifting.beta");
+  key("--shifting-a", "numerics.shifting.fickian_a");
+  key("--alpha", "numerics.time_step_factor");
+  key("--rho-f", "fluid.density_kg_m3");
+  key("--rho-s", "bodies[0].density_kg_m3");
+}
+
 void CaseFlags::maps_to(const std::string& flag, const std::vector<std::string>& keys) {
   for (const auto& k : keys) {
     key_to_flag_[k] = flag;
@@ -162,6 +173,10 @@ std::string CaseFlags::message(const ParameterError& e) const {
   const std::string given = app_.get_option(it->second)->as<std::string>();
   if (given.empty()) return e.what();
   return it->second + " " + given + ": " + e.rule() + " (" + e.path() + ")";
+}
+
+void require_positive(const std::string& flag, double value) {
+  if (!(value > 0) || !std::isfinite(value)) throw ParameterError(flag, format_number(value), "must be positive and finite");
 }
 
 // ---- running --------------------------------------------------------------------------------------

@@ -45,6 +45,9 @@ class CaseFlags {
   // The common case flags: end time, output intervals, vtk, the solid method and its options,
   // the neighbour skin and the debug time-step factor.
   void common();
+  // The flags the paper's scenario binaries share: --dx, --c, --shifting, --beta, --shifting-a,
+  // --alpha, --rho-f and --rho-s (the first body's density).
+  void scenario_numerics();
   // A flag the caller handles itself (a scenario's geometry in units of its own): say which keys
   // it sets, for messages.
   void maps_to(const std::string& flag, const std::vector<std::string>& keys);
@@ -68,6 +71,9 @@ class CaseFlags {
   std::vector<std::unique_ptr<Bound>> bound_;
   std::map<std::string, std::string> key_to_flag_;
 };
+
+// A scenario's own flag (not a case key) must be positive and finite; ParameterError otherwise.
+void require_positive(const std::string& flag, double value);
 
 // Reads `root` (overrides applied) as a case, checks it and builds it; refuses the output folder
 // and the thread count when they cannot work; runs it to its end. Everything that can be refused

@@ -20,17 +20,9 @@ int main(int argc, char** argv) {
   cli::add_run_flags(app, run);
   cli::CaseFlags flags(app, &base);
   flags.common();
-  // ---- numerics ----
-  flags.key("--dx", "numerics.dx0_m");
-  flags.key("--c", "fluid.sound_speed_m_s");
-  flags.key("--shifting", "numerics.shifting.law");
-  flags.key("--beta", "numerics.shifting.beta");
-  flags.key("--shifting-a", "numerics.shifting.fickian_a");
-  flags.key("--alpha", "numerics.time_step_factor");
+  flags.scenario_numerics();  // --dx, --c, --shifting, --beta, --shifting-a, --alpha, --rho-f, --rho-s
   // ---- the fluid and the body ----
   flags.key("--nu", "fluid.nu_m2_s");
-  flags.key("--rho-f", "fluid.density_kg_m3");
-  flags.key("--rho-s", "bodies[0].density_kg_m3");
   // ---- the geometry, in units of H ----
   double height = 0.01, length = 5, radius = 0.125, wall_speed = 0.01, start_x = 0, start_y = 0;
   app.add_option("--height", height, "channel height H [m]")->capture_default_str();
@@ -50,12 +42,9 @@ int main(int argc, char** argv) {
   return cli::guarded_main(
       app, argc, argv,
       [&] {
-        for (const auto& [flag, value] :
-             {std::pair{"--height", height}, std::pair{"--length", length}, std::pair{"--radius", radius}}) {
-          if (!(value > 0) || !std::isfinite(value)) {
-            throw ParameterError(flag, format_number(value), "must be positive and finite");
-          }
-        }
+        cli::require_positive("--height", height);
+        cli::require_positive("--length", length);
+        cli::require_positive("--radius", radius);
         // A geometry flag sets the keys it scales; what no flag touches stays as case.json has it.
         json c = base;
         const bool h = app.count("--height") > 0, l = app.count("--length") > 0;

@@ -17,17 +17,9 @@ int main(int argc, char** argv) {
   cli::add_run_flags(app, run);
   cli::CaseFlags flags(app, &base);
   flags.common();
-  // ---- numerics ----
-  flags.key("--dx", "numerics.dx0_m");
-  flags.key("--c", "fluid.sound_speed_m_s");
-  flags.key("--shifting", "numerics.shifting.law");
-  flags.key("--beta", "numerics.shifting.beta");
-  flags.key("--shifting-a", "numerics.shifting.fickian_a");
-  flags.key("--alpha", "numerics.time_step_factor");
+  flags.scenario_numerics();  // --dx, --c, --shifting, --beta, --shifting-a, --alpha, --rho-f, --rho-s
   // ---- the fluid and the body ----
   flags.key("--mu", "fluid.mu_Pa_s");
-  flags.key("--rho-f", "fluid.density_kg_m3");
-  flags.key("--rho-s", "bodies[0].density_kg_m3");
   flags.key("--radius", "bodies[0].shape.radius_m");
   flags.key("--start-x", "bodies[0].position_m[0]");
   flags.key("--start-y", "bodies[0].position_m[1]");
@@ -45,11 +37,8 @@ int main(int argc, char** argv) {
       app, argc, argv,
       [&] {
         json c = base;
-        for (const auto& [flag, size] : {std::pair{"--width", width}, std::pair{"--height", height}}) {
-          if (!(size > 0) || !std::isfinite(size)) {
-            throw ParameterError(flag, format_number(size), "must be positive and finite");
-          }
-        }
+        cli::require_positive("--width", width);
+        cli::require_positive("--height", height);
         if (app.count("--width")) set_path(c, "domain.x_m[1]", width);
         if (app.count("--height")) set_path(c, "domain.y_m[1]", height);
         flags.apply(c);
