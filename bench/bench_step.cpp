@@ -114,7 +114,7 @@ void BM_whole_step(benchmark::State& state) {
     for (int k = 0; k < steps_per_iteration; ++k) sim->step();
   const double n = sim->store().size();
   // The vortex moves at up to 0.05 m/s = c / 20, the falling cylinder's Mach number: the lists
-  // are rebuilt about as often as in that case (builds per step, see README, Speed).
+  // are rebuilt about as often as in that case (builds per step, docs/performance.md, "Whole runs at the paper's resolution").
   state.counters["builds_per_step"] =
       double(sim->neighbour_builds() - builds_before) / double(state.iterations() * steps_per_iteration);
   state.SetItemsProcessed(int64_t(state.iterations() * steps_per_iteration * n));  // particle-steps

@@ -154,7 +154,7 @@ std::unique_ptr<Simulation> build_simulation(const CaseDescription& c) {
   }
   for (const auto& b : c.bodies) {
     sim->add_body(make_shape(b.shape), b.density, BodyState{b.position, b.angle, b.velocity, b.angular_velocity},
-                  b.motion == BodyMotion::fixed);
+                  make_motion(b.motion));
   }
   fill_fluid(*sim, c.domain, c.initial_velocity, c.walls);
   return sim;

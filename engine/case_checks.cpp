@@ -11,6 +11,7 @@
 #include <string>
 
 #include "engine/case_builder.hpp"
+#include "engine/contact.hpp"
 #include "engine/geometry.hpp"
 #include "kernels/wendland.hpp"
 
@@ -35,12 +36,48 @@ std::string approx(double v) {  // 3 significant digits, for estimates
 std::string range_text(const Interval& r) { return std::string(1, '[') + num(r.min) + ", " + num(r.max) + "]"; }
 std::string body_path(std::size_t k) { return "bodies[" + std::to_string(k) + "]"; }
 
-double body_radius(const BodySpec& b) { return b.shape.radius; }  // circles: the bounding radius
+// The bodies' shapes, built once for the checks; a shape that cannot be built (a polygon that is
+// not convex, a corner radius larger than the rectangle) is refused naming its key.
+std::vector<RigidBody> shaped_bodies(const CaseDescription& c) {
+  std::vector<RigidBody> out;
+  for (std::size_t k = 0; k < c.bodies.size(); ++k) {
+    const auto& b = c.bodies[k];
+    RigidBody r;
+    try {
+      r.shape = make_shape(b.shape);
+    } catch (const std::invalid_argument& e) {
+      std::string key = ".shape", value = "(the shape)";
+      if (b.shape.type == ShapeType::polygon) {
+        key = ".shape.vertices_m";
+        value = "[";
+        for (std::size_t v = 0; v < b.shape.vertices.size(); ++v) {
+          value += (v ? ", [" : "[") + num(b.shape.vertices[v].x) + ", " + num(b.shape.vertices[v].y) + "]";
+        }
+        value += "]";
+      } else if (b.shape.type == ShapeType::rectangle) {
+        key = ".shape.corner_radius_m";
+        value = num(b.shape.corner_radius);
+      }
+      throw ParameterError(body_path(k) + key, value, e.what());
+    }
+    r.density = b.density;
+    r.state.position = b.position;
+    r.state.angle = b.angle;
+    out.push_back(r);
+  }
+  return out;
+}
+
+// "the body (radius R m)" for a circle, "the body (extent E m toward it)" for the others.
+std::string body_words(const RigidBody& b, double extent) {
+  if (const auto* circle = dynamic_cast<const Circle*>(b.shape.get())) return "the body (radius " + num(circle->radius()) + " m)";
+  return "the body (reaching " + num(extent) + " m from its centroid toward it)";
+}
 
 // Segment walls' particle count: both ends included, dx0 apart (a full periodic span: n).
 int64_t segment_particles(double length, double dx0) { return std::llround(length / dx0) + 1; }
 
-void check_body_placement(const CaseDescription& c, const DomainSpec& d) {
+void check_body_placement(const CaseDescription& c, const DomainSpec& d, const std::vector<RigidBody>& shaped) {
   const double dx0 = c.fluid.dx0;
   const std::string domain = range_text(d.x) + " x " + range_text(d.y) + " m";
   const auto box = search_domain_for(c.domain, dx0);
@@ -50,7 +87,7 @@ void check_body_placement(const CaseDescription& c, const DomainSpec& d) {
   for (const auto& w : c.walls) has_box = has_box || w.type == WallType::box;
   for (std::size_t k = 0; k < c.bodies.size(); ++k) {
     const auto& b = c.bodies[k];
-    const double r = body_radius(b);
+    const RigidBody& body = shaped[k];
     const std::string px = body_path(k) + ".position_m[0]", py = body_path(k) + ".position_m[1]";
     const auto inside = [](double v, const Interval& range, bool periodic) {
       return periodic ? (v >= range.min && v < range.max) : (v > range.min && v < range.max);
@@ -62,42 +99,74 @@ void check_body_placement(const CaseDescription& c, const DomainSpec& d) {
       throw ParameterError(py, num(b.position.y), "the body's centre lies outside the domain " + domain);
     }
     const std::string rule = "; its surface must be at least dx0 = " + num(dx0) + " m from every wall";
-    const auto clear_of = [&](const std::string& path, double centre, double wall, const char* axis) {
-      const double gap = std::abs(centre - wall) - r;
+    // A box side: the body's extent toward it (for a circle its radius).
+    const auto clear_of = [&](const std::string& path, double centre, double wall, const char* axis, Vec2 toward) {
+      const double extent = body.shape->support_extent(rotate(toward, -b.angle));
+      const double gap = std::abs(centre - wall) - extent;
       if (gap < dx0) {
         throw ParameterError(path, num(centre),
-                             "the body (radius " + num(r) + " m) " + (gap < 0 ? "overlaps" : "is closer than dx0 to") +
+                             body_words(body, extent) + " " + (gap < 0 ? "overlaps" : "is closer than dx0 to") +
                                  " the wall at " + axis + " = " + num(wall) + " m" + rule);
       }
     };
     if (has_box && !d.periodic_x) {
-      clear_of(px, b.position.x, d.x.min, "x");
-      clear_of(px, b.position.x, d.x.max, "x");
+      clear_of(px, b.position.x, d.x.min, "x", {-1, 0});
+      clear_of(px, b.position.x, d.x.max, "x", {1, 0});
     }
     if (has_box && !d.periodic_y) {
-      clear_of(py, b.position.y, d.y.min, "y");
-      clear_of(py, b.position.y, d.y.max, "y");
+      clear_of(py, b.position.y, d.y.min, "y", {0, -1});
+      clear_of(py, b.position.y, d.y.max, "y", {0, 1});
     }
     for (std::size_t j = 0; j < c.walls.size(); ++j) {
       const auto& w = c.walls[j];
       if (w.type != WallType::segment) continue;
-      const double gap = distance_to_segment(b.position, w.from, w.to, periodic) - r;
+      // The segment as a convex set against the body (GJK), under the minimum image.
+      double dx = b.position.x - w.from.x, dy = b.position.y - w.from.y;
+      const double cx = dx, cy = dy;
+      periodic.minimum_image(dx, dy);
+      const Vec2 shift{dx - cx, dy - cy};
+      const Vec2 a = w.from - shift, e = w.to - shift;
+      const auto segment = [&](Vec2 dir) { return dot(a, dir) >= dot(e, dir) ? a : e; };
+      const auto shape = [&](Vec2 dir) { return body.to_world(body.shape->support(rotate(dir, -b.angle))); };
+      const double distance = gjk_closest_points(shape, segment, b.position, 0.5 * (a + e)).distance;
+      const double gap = distance > 0 ? distance : -1.0;  // 0: touching or crossing
       if (gap < dx0) {
         throw ParameterError(body_path(k) + ".position_m", "[" + num(b.position.x) + ", " + num(b.position.y) + "]",
-                             "the body (radius " + num(r) + " m) " + (gap < 0 ? "overlaps" : "is closer than dx0 to") +
-                                 " the wall walls[" + std::to_string(j) + "]" + rule);
+                             body_words(body, body.shape->bounding_radius()) + " " +
+                                 (gap < 0 ? "overlaps" : "is closer than dx0 to") + " the wall walls[" +
+                                 std::to_string(j) + "]" + rule);
       }
     }
     // Bodies against bodies: every pair once (set-up only).
     for (std::size_t j = 0; j < k; ++j) {
       double dx = b.position.x - c.bodies[j].position.x, dy = b.position.y - c.bodies[j].position.y;
+      const double cx = dx, cy = dy;
       periodic.minimum_image(dx, dy);
-      const double gap = std::hypot(dx, dy) - r - body_radius(c.bodies[j]);
+      if (std::hypot(dx, dy) > body.shape->bounding_radius() + shaped[j].shape->bounding_radius() + dx0) continue;
+      const double gap = body_body_contact(shaped[j], body, {dx - cx, dy - cy}).gap;
       if (gap < dx0) {
         throw ParameterError(body_path(k) + ".position_m", "[" + num(b.position.x) + ", " + num(b.position.y) + "]",
-                             std::string(gap < 0 ? "overlaps" : "is closer than dx0 = " + num(dx0) + " m to") +
+                             std::string(gap <= 0 ? "overlaps" : "is closer than dx0 = " + num(dx0) + " m to") +
                                  " bodies[" + std::to_string(j) + "]: the surfaces must be at least dx0 apart");
       }
+    }
+  }
+}
+
+// A prescribed motion that can be evaluated: a table with rows of the same length, times increasing.
+void check_motion(const MotionSpec& m, const std::string& path) {
+  if (m.type != BodyMotion::table) return;
+  if (m.velocity.size() != m.t.size()) {
+    throw ParameterError(path + ".velocity_m_s", std::to_string(m.velocity.size()) + " rows",
+                         "must have as many rows as t_s (" + std::to_string(m.t.size()) + ")");
+  }
+  if (m.angular_velocity.size() != m.t.size()) {
+    throw ParameterError(path + ".angular_velocity_rad_s", std::to_string(m.angular_velocity.size()) + " rows",
+                         "must have as many rows as t_s (" + std::to_string(m.t.size()) + ")");
+  }
+  for (std::size_t k = 1; k < m.t.size(); ++k) {
+    if (!(m.t[k] > m.t[k - 1])) {
+      throw ParameterError(path + ".t_s[" + std::to_string(k) + "]", num(m.t[k]), "the times must increase");
     }
   }
 }
@@ -130,14 +199,13 @@ CaseSize estimate_size(const CaseDescription& c) {
     }
   }
   const bool ib = c.fluid.body_method == BodyMethod::immersed_boundary;
-  for (const auto& b : c.bodies) {
-    const double r = body_radius(b);
-    const auto surface = std::max<int64_t>(3, std::llround(2 * std::numbers::pi * r / dx0));
+  for (const auto& b : shaped_bodies(c)) {
+    const auto surface = std::max<int64_t>(3, std::llround(b.shape->perimeter() / dx0));
     if (ib) {
       s.markers += surface;
     } else {
       s.body += surface;
-      const double excluded = std::numbers::pi * (r + 0.5 * dx0) * (r + 0.5 * dx0) / (dx0 * dx0);
+      const double excluded = (b.shape->area() + 0.5 * dx0 * b.shape->perimeter()) / (dx0 * dx0);
       s.fluid -= std::min<int64_t>(s.fluid, std::llround(excluded));
     }
   }
@@ -159,13 +227,18 @@ void check_case(const CaseDescription& c) {
   const double dx0 = c.fluid.dx0;
   const DomainSpec d = rounded_domain(c.domain, dx0);
 
-  // Resolution: each body resolved by at least 4 spacings per radius.
+  // Shapes and motions that can be built; each body resolved by at least 4 spacings per radius
+  // (per half-thickness for the other shapes).
+  const std::vector<RigidBody> shaped = shaped_bodies(c);
+  for (std::size_t k = 0; k < c.bodies.size(); ++k) check_motion(c.bodies[k].motion, body_path(k) + ".motion");
   for (std::size_t k = 0; k < c.bodies.size(); ++k) {
-    const double r = body_radius(c.bodies[k]);
+    const double r = shaped[k].shape->feature_size();
+    const bool circle = c.bodies[k].shape.type == ShapeType::circle;
     if (r / dx0 < min_spacings_per_radius) {
       throw ParameterError("numerics.dx0_m", num(dx0),
-                           "only " + num(r / dx0) + " particles per radius " + num(r) + " m of " + body_path(k) +
-                               "; at least " + num(min_spacings_per_radius) + " are needed");
+                           "only " + num(r / dx0) + (circle ? " particles per radius " : " spacings per half-thickness ") +
+                               num(r) + " m of " + body_path(k) + "; at least " + num(min_spacings_per_radius) +
+                               " are needed");
     }
     const double retraction = c.fluid.ib_marker_retraction_dx0 * dx0;
     if (c.fluid.body_method == BodyMethod::immersed_boundary && retraction >= 0.5 * r) {
@@ -193,7 +266,7 @@ void check_case(const CaseDescription& c) {
     }
     if (!dir.periodic) continue;
     for (std::size_t k = 0; k < c.bodies.size(); ++k) {
-      const double size = 2 * body_radius(c.bodies[k]);
+      const double size = 2 * shaped[k].shape->bounding_radius();
       if (!(dir.range.length() >= size + dx0)) {
         throw ParameterError(dir.key, "[" + num(given.min) + ", " + num(given.max) + "]",
                              "the periodic length " + num(dir.range.length()) + " m must exceed the body's size " +
@@ -241,7 +314,7 @@ void check_case(const CaseDescription& c) {
     }
   }
 
-  check_body_placement(c, d);
+  check_body_placement(c, d, shaped);
 
   // Outputs: a schedule that can be written.
   const auto check_count = [&](const char* key, double interval, double most, const char* what) {

@@ -50,16 +50,32 @@ struct WallSpec {
   Vec2 velocity{};     // segment velocity [m/s]
 };
 
-enum class ShapeType : uint8_t { circle };
+enum class ShapeType : uint8_t { circle, ellipse, rectangle, polygon };
 std::span<const std::string_view> choice_names(ShapeType);
 
 struct ShapeSpec {
   ShapeType type = ShapeType::circle;
-  double radius = 0;  // circle [m]
+  double radius = 0;         // circle [m]
+  Vec2 semi_axes{};          // ellipse: along the body's x and y [m]
+  Vec2 size{};               // rectangle: width and height [m]
+  double corner_radius = 0;  // rectangle [m]
+  std::vector<Vec2> vertices;  // polygon, convex, in the body frame (re-centred on its centroid) [m]
 };
 
-enum class BodyMotion : uint8_t { free, fixed };
+// free: moved by the fluid, gravity and contact; fixed: keeps its initial velocities; sinusoidal
+// and table: prescribed (engine/rigid_body.hpp, PrescribedMotion).
+enum class BodyMotion : uint8_t { free, fixed, sinusoidal, table };
 std::span<const std::string_view> choice_names(BodyMotion);
+
+struct MotionSpec {
+  BodyMotion type = BodyMotion::free;
+  Vec2 mean_velocity{}, velocity_amplitude{};         // sinusoidal [m/s]
+  double mean_angular_velocity = 0, angular_amplitude = 0;  // sinusoidal [rad/s]
+  double frequency = 0, phase = 0;                    // sinusoidal [Hz], [rad]
+  std::vector<double> t;                              // table [s]
+  std::vector<Vec2> velocity;                         // table [m/s]
+  std::vector<double> angular_velocity;               // table [rad/s]
+};
 
 struct BodySpec {
   ShapeSpec shape;
@@ -68,7 +84,7 @@ struct BodySpec {
   double angle = 0;        // [rad]
   Vec2 velocity{};         // [m/s]
   double angular_velocity = 0;  // [rad/s]
-  BodyMotion motion = BodyMotion::free;  // fixed: keeps its initial velocities, force still reported
+  MotionSpec motion;            // "free", "fixed", or an object {"type": "sinusoidal" | "table", ...}
 };
 
 enum class InitialVelocityType : uint8_t { rest, uniform, linear_in_y, taylor_green };

@@ -1,14 +1,17 @@
 #include "engine/case_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <limits>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "engine/case_schema.hpp"
+#include "engine/geometry.hpp"
 
 namespace ibsph {
 
@@ -383,7 +386,7 @@ CaseDescription read_case(const json& root, const std::string& default_name) {
     BodySpec b;
     KeySet keys;
     keys.add(body_table());
-    keys.opaque = {"shape"};
+    keys.opaque = {"shape", "motion"};
     check_keys(bodies[k], path, keys);
     const auto shape = bodies[k].find("shape");
     if (shape == bodies[k].end()) throw ParameterError(path + ".shape", "(missing)", "required: {\"type\": \"circle\", ...}");
@@ -393,14 +396,41 @@ CaseDescription read_case(const json& root, const std::string& default_name) {
     check_keys(*shape, path + ".shape", shape_keys);
     read_rows(*shape, path + ".shape", shape_table(b.shape.type), b.shape);
     read_rows(bodies[k], path, body_table(), b);
+    // The motion: "free" or "fixed", or a prescribed motion as an object with a type.
+    if (const auto m = bodies[k].find("motion"); m != bodies[k].end()) {
+      const std::string mpath = path + ".motion";
+      if (m->is_string()) {
+        const std::string name = m->get<std::string>();
+        if (name != "free" && name != "fixed") {
+          throw ParameterError(mpath, format_value(*m), "must be free, fixed or an object {\"type\": \"sinusoidal\" or \"table\", ...}");
+        }
+        b.motion.type = name == "free" ? BodyMotion::free : BodyMotion::fixed;
+      } else {
+        b.motion.type = read_type<BodyMotion>(*m, mpath);
+        if (b.motion.type != BodyMotion::sinusoidal && b.motion.type != BodyMotion::table) {
+          throw ParameterError(mpath + ".type", format_value((*m)["type"]),
+                               "an object motion is sinusoidal or table (\"free\" and \"fixed\" are written as names)");
+        }
+        KeySet motion_keys;
+        motion_keys.add(motion_table(b.motion.type));
+        check_keys(*m, mpath, motion_keys);
+        read_rows(*m, mpath, motion_table(b.motion.type), b.motion);
+      }
+    }
     c.bodies.push_back(b);
   }
 
   // The default resolution, from the geometry (the row's documentation gives the rule).
   if (find_dotted(root, "numerics.dx0_m") == nullptr) {
-    double smallest_radius = std::numeric_limits<double>::infinity();
-    for (const auto& b : c.bodies) smallest_radius = std::min(smallest_radius, b.shape.radius);
-    c.fluid.dx0 = c.bodies.empty() ? std::min(c.domain.x.length(), c.domain.y.length()) / 50 : smallest_radius / 12.5;
+    // A shape that cannot be built is refused by the checks, naming its key; it sets no default.
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const auto& b : c.bodies) {
+      try {
+        smallest = std::min(smallest, make_shape(b.shape)->feature_size());
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    c.fluid.dx0 = std::isfinite(smallest) ? smallest / 12.5 : std::min(c.domain.x.length(), c.domain.y.length()) / 50;
   }
 
   // The outputs.
@@ -448,6 +478,12 @@ json write_case(const CaseDescription& c) {
     entry["shape"] = json::object();
     write_rows(entry["shape"], shape_table(b.shape.type), b.shape);
     write_rows(entry, body_table(), b);
+    if (b.motion.type == BodyMotion::free || b.motion.type == BodyMotion::fixed) {
+      entry["motion"] = std::string(choice_names(b.motion.type)[std::size_t(b.motion.type)]);
+    } else {
+      entry["motion"] = json::object();
+      write_rows(entry["motion"], motion_table(b.motion.type), b.motion);
+    }
     root["bodies"].push_back(entry);
   }
   for (const char* section : {"solid.", "contact.", "numerics."}) write_rows(root, fluid_parameter_table(), c.fluid, section);

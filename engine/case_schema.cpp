@@ -10,11 +10,11 @@ std::span<const std::string_view> choice_names(WallType) {
   return names;
 }
 std::span<const std::string_view> choice_names(ShapeType) {
-  static constexpr std::array<std::string_view, 1> names{"circle"};
+  static constexpr std::array<std::string_view, 4> names{"circle", "ellipse", "rectangle", "polygon"};
   return names;
 }
 std::span<const std::string_view> choice_names(BodyMotion) {
-  static constexpr std::array<std::string_view, 2> names{"free", "fixed"};
+  static constexpr std::array<std::string_view, 4> names{"free", "fixed", "sinusoidal", "table"};
   return names;
 }
 std::span<const std::string_view> choice_names(InitialVelocityType) {
@@ -65,26 +65,69 @@ const std::vector<Parameter<WallSpec>>& wall_table(WallType type) {
   return type == WallType::box ? box : segment;
 }
 
-const std::vector<Parameter<ShapeSpec>>& shape_table(ShapeType) {
+const std::vector<Parameter<ShapeSpec>>& shape_table(ShapeType type) {
   using S = ShapeSpec;
   static const std::vector<Parameter<S>> circle{
       parameter<S, &S::type>("type", "", finite, "circle"),
       parameter<S, &S::radius>("radius_m", "m", positive, "radius", true),
   };
+  static const std::vector<Parameter<S>> ellipse{
+      parameter<S, &S::type>("type", "", finite, "ellipse"),
+      parameter<S, &S::semi_axes>("semi_axes_m", "m", positive,
+                                  "semi-axes along the body's x and y (angle_rad turns them)", true),
+  };
+  static const std::vector<Parameter<S>> rectangle{
+      parameter<S, &S::type>("type", "", finite, "rectangle"),
+      parameter<S, &S::size>("size_m", "m", positive, "width (along the body's x) and height", true),
+      parameter<S, &S::corner_radius>("corner_radius_m", "m", non_negative,
+                                      "radius of the rounded corners (0: sharp), at most half the smaller side"),
+  };
+  static const std::vector<Parameter<S>> polygon{
+      parameter<S, &S::type>("type", "", finite,
+                             "polygon: convex, vertices in either order; the body's position is its centroid"),
+      parameter<S, &S::vertices>("vertices_m", "m", finite, "the vertices in the body frame (at least 3)", true),
+  };
+  switch (type) {
+    case ShapeType::circle: return circle;
+    case ShapeType::ellipse: return ellipse;
+    case ShapeType::rectangle: return rectangle;
+    case ShapeType::polygon: return polygon;
+  }
   return circle;
+}
+
+const std::vector<Parameter<MotionSpec>>& motion_table(BodyMotion type) {
+  using S = MotionSpec;
+  static const std::vector<Parameter<S>> sinusoidal{
+      parameter<S, &S::type>("type", "", finite,
+                             "sinusoidal: V = mean + amplitude sin(2 pi f t + phase), Omega likewise"),
+      parameter<S, &S::mean_velocity>("mean_velocity_m_s", "m/s", finite, "mean velocity"),
+      parameter<S, &S::velocity_amplitude>("velocity_amplitude_m_s", "m/s", finite, "velocity amplitude"),
+      parameter<S, &S::mean_angular_velocity>("mean_angular_velocity_rad_s", "rad/s", finite, "mean angular velocity"),
+      parameter<S, &S::angular_amplitude>("angular_amplitude_rad_s", "rad/s", finite, "angular velocity amplitude"),
+      parameter<S, &S::frequency>("frequency_Hz", "Hz", positive, "frequency f", true),
+      parameter<S, &S::phase>("phase_rad", "rad", finite, "phase"),
+  };
+  static const std::vector<Parameter<S>> table{
+      parameter<S, &S::type>("type", "", finite,
+                             "table: V and Omega linear between rows, held before the first and after the last"),
+      parameter<S, &S::t>("t_s", "s", non_negative, "the rows' times, increasing", true),
+      parameter<S, &S::velocity>("velocity_m_s", "m/s", finite, "the velocity at each row", true),
+      parameter<S, &S::angular_velocity>("angular_velocity_rad_s", "rad/s", finite,
+                                         "the angular velocity at each row", true),
+  };
+  return type == BodyMotion::table ? table : sinusoidal;
 }
 
 const std::vector<Parameter<BodySpec>>& body_table() {
   using S = BodySpec;
   static const std::vector<Parameter<S>> table{
       parameter<S, &S::density>("density_kg_m3", "kg/m^3", positive, "density of the body", true),
-      parameter<S, &S::position>("position_m", "m", finite, "initial position of the centre", true),
+      parameter<S, &S::position>("position_m", "m", finite, "initial position of the centroid", true),
       parameter<S, &S::angle>("angle_rad", "rad", finite, "initial angle"),
       parameter<S, &S::velocity>("velocity_m_s", "m/s", finite, "initial velocity of the centre"),
-      parameter<S, &S::angular_velocity>("angular_velocity_rad_s", "rad/s", finite, "initial angular velocity"),
-      parameter<S, &S::motion>("motion", "", finite,
-                               "free (moved by the fluid, gravity and contact) or fixed (keeps its initial "
-                               "velocities; its force and torque are still reported)"),
+      parameter<S, &S::angular_velocity>("angular_velocity_rad_s", "rad/s", finite,
+                                         "initial angular velocity (a sinusoidal or table motion starts at its own)"),
   };
   return table;
 }
@@ -148,7 +191,7 @@ void add_rows(std::vector<KeyReference>& out, const std::string& section, const 
     }
     std::string rule;
     if (p.type == ValueType::real || p.type == ValueType::integer || p.type == ValueType::vec2 ||
-        p.type == ValueType::interval) {
+        p.type == ValueType::interval || p.type == ValueType::numbers || p.type == ValueType::points) {
       rule = p.rule.text();
       if (p.type == ValueType::interval) rule += ", min < max";
     }
@@ -185,7 +228,15 @@ std::vector<KeyReference> case_key_reference() {
   rows.push_back({"bodies[]", "shape", "", "object", "required", "",
                   "the body's shape, an object with a type (bodies[].shape below)"});
   add_rows(rows, "bodies[]", body_table());
-  add_rows(rows, "bodies[].shape (type circle)", shape_table(ShapeType::circle));
+  rows.push_back({"bodies[]", "motion", "", "free, fixed, or an object", "\"free\"", "",
+                  "free: moved by the fluid, gravity and contact; fixed: keeps its initial velocities; an "
+                  "object {\"type\": \"sinusoidal\" or \"table\", ...}: prescribed (bodies[].motion below); "
+                  "a prescribed body's force and torque are still recorded"});
+  for (const auto type : {ShapeType::circle, ShapeType::ellipse, ShapeType::rectangle, ShapeType::polygon}) {
+    add_rows(rows, "bodies[].shape (type " + std::string(choice_names(type)[std::size_t(type)]) + ")", shape_table(type));
+  }
+  add_rows(rows, "bodies[].motion (type sinusoidal)", motion_table(BodyMotion::sinusoidal));
+  add_rows(rows, "bodies[].motion (type table)", motion_table(BodyMotion::table));
   add_rows(rows, "solid", fluid, "solid.", true);
   add_rows(rows, "contact", fluid, "contact.", true);
   add_rows(rows, "numerics", fluid, "numerics.", true);

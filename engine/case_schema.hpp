@@ -20,7 +20,8 @@ const std::vector<Parameter<CaseHeader>>& case_header_table();  // top level: ib
 const std::vector<Parameter<DomainSpec>>& domain_table();       // "domain"
 const std::vector<Parameter<WallSpec>>& wall_table(WallType type);  // each entry of "walls"
 const std::vector<Parameter<ShapeSpec>>& shape_table(ShapeType type);  // "bodies[k].shape"
-const std::vector<Parameter<BodySpec>>& body_table();           // each entry of "bodies", but "shape"
+const std::vector<Parameter<BodySpec>>& body_table();           // each entry of "bodies", but "shape" and "motion"
+const std::vector<Parameter<MotionSpec>>& motion_table(BodyMotion type);  // "bodies[k].motion" as an object
 const std::vector<Parameter<InitialVelocitySpec>>& initial_velocity_table(InitialVelocityType type);
 const std::vector<Parameter<OutputSpec>>& output_table();       // "output"
 

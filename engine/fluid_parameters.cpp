@@ -30,8 +30,8 @@ const std::vector<Parameter<FluidParameters>>& fluid_parameter_table() {
                                    "uniform body force per unit mass on the fluid (drives a channel flow)"),
       parameter<P, &P::dx0>("numerics.dx0_m", "m", positive,
                             "initial particle spacing dx0; the default is the falling cylinder's validated "
-                            "resolution, 12.5 spacings per radius",
-                            false, "smallest body radius / 12.5; without bodies, the domain's shortest side / 50"),
+                            "resolution, 12.5 spacings per radius (per smallest feature of other shapes)",
+                            false, "smallest body feature (radius, half-thickness) / 12.5; without bodies, the domain's shortest side / 50"),
       parameter<P, &P::alpha>("numerics.time_step_factor", "", open_interval(0, 1), "factor alpha of the time step, eq. 29"),
       parameter<P, &P::shifting>("numerics.shifting.law", "", finite,
                                  "particle shifting after each step: fickian (Lind/Sun, continuous at the support edge), "
@@ -61,9 +61,13 @@ const std::vector<Parameter<FluidParameters>>& fluid_parameter_table() {
       parameter<P, &P::gravity>("gravity_m_s2", "m/s^2", finite,
                                 "gravity, acting on the bodies as their net weight (M - rho0 A) g"),
       parameter<P, &P::contact_range_dx0>("contact.range_dx0", "dx0", non_negative,
-                                          "body-wall repulsion acts below this gap (0: no contact force)"),
+                                          "the repulsion between bodies and walls and between bodies acts below "
+                                          "this gap (0: no contact force)"),
       parameter<P, &P::contact_force_net_weights>("contact.force_net_weights", "", non_negative,
-                                                  "repulsion at touching, in net weights |M - rho0 A| |g| of the body"),
+                                                  "repulsion at touching, in net weights |M - rho0 A| |g| of the body "
+                                                  "(of the heavier of two bodies)"),
+      parameter<P, &P::contact_force_N_m>("contact.force_N_m", "N/m", non_negative,
+                                          "repulsion at touching at least this (for bodies without net weight)"),
       parameter<P, &P::body_method>("solid.method", "", finite,
                                     "solid-boundary treatment of the bodies: direct (body particles) or ib "
                                     "(immersed boundary)"),

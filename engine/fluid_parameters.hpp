@@ -61,10 +61,12 @@ struct FluidParameters {
   kernels::RenormalisationParams renormalisation{};
   // ---- bodies ----
   Vec2 gravity{};          // on bodies only, as net weight (M - rho0 A) g [m/s^2]
-  // Body-wall repulsion (docs/method.md §8): F = F0 ((range - gap) / range)^2 for a gap below the
-  // range, F0 = contact_force_net_weights |M - rho0 A| |g| (0 turns it off).
+  // Repulsion between bodies and walls and between bodies (docs/method.md §8.4): F = F0 ((range -
+  // gap) / range)^2 for a gap below the range, F0 = contact_force_net_weights |M - rho0 A| |g| of
+  // the heavier body, or contact_force_N_m where larger (range 0 turns it off).
   double contact_range_dx0 = 2;
   double contact_force_net_weights = 10;
+  double contact_force_N_m = 0;  // F0 at least this [N/m] (for bodies without net weight)
   BodyMethod body_method = BodyMethod::direct;
   int ib_sweeps = 1;                   // IB forcing sweeps per stage: 1 = the paper, more = multi-direct forcing
   double ib_marker_spacing_dx0 = 1;    // IB marker spacing on body surfaces [dx0]

@@ -34,8 +34,36 @@ const RigidBody* body_containing(const Simulation& sim, Vec2 q) {
 std::shared_ptr<const BodyShape> make_shape(const ShapeSpec& shape) {
   switch (shape.type) {
     case ShapeType::circle: return std::make_shared<Circle>(shape.radius);
+    case ShapeType::ellipse: return std::make_shared<Ellipse>(shape.semi_axes.x, shape.semi_axes.y);
+    case ShapeType::rectangle:
+      return std::make_shared<Rectangle>(0.5 * shape.size.x, 0.5 * shape.size.y, shape.corner_radius);
+    case ShapeType::polygon: return std::make_shared<ConvexPolygon>(shape.vertices);
   }
   return nullptr;
+}
+
+PrescribedMotion make_motion(const MotionSpec& m) {
+  PrescribedMotion p;
+  switch (m.type) {
+    case BodyMotion::free: break;
+    case BodyMotion::fixed: p.kind = PrescribedMotion::Kind::constant; break;
+    case BodyMotion::sinusoidal:
+      p.kind = PrescribedMotion::Kind::sinusoidal;
+      p.velocity_mean = m.mean_velocity;
+      p.velocity_amplitude = m.velocity_amplitude;
+      p.angular_mean = m.mean_angular_velocity;
+      p.angular_amplitude = m.angular_amplitude;
+      p.frequency = m.frequency;
+      p.phase = m.phase;
+      break;
+    case BodyMotion::table:
+      p.kind = PrescribedMotion::Kind::table;
+      p.table_t = m.t;
+      p.table_velocity = m.velocity;
+      p.table_angular_velocity = m.angular_velocity;
+      break;
+  }
+  return p;
 }
 
 }  // namespace ibsph

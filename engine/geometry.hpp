@@ -16,7 +16,10 @@ double distance_to_segment(Vec2 q, Vec2 a, Vec2 b, const kernels::PeriodicBox& b
 bool spans(double a, double b, const Interval& range);
 // The first body of `sim` whose shape holds q (signed distance < 0), or nullptr.
 const RigidBody* body_containing(const Simulation& sim, Vec2 q);
-// The shape a case describes.
+// The shape a case describes (throws std::invalid_argument for a shape that cannot be, e.g. a
+// polygon that is not convex).
 std::shared_ptr<const BodyShape> make_shape(const ShapeSpec& shape);
+// The motion a case describes.
+PrescribedMotion make_motion(const MotionSpec& motion);
 
 }  // namespace ibsph

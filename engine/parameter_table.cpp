@@ -52,6 +52,8 @@ std::string_view type_name(ValueType t) {
     case ValueType::interval: return "[min, max]";
     case ValueType::choice: return "name";
     case ValueType::text: return "string";
+    case ValueType::numbers: return "[numbers]";
+    case ValueType::points: return "[[x, y], ...]";
   }
   return "";
 }

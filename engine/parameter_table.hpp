@@ -73,7 +73,7 @@ struct Interval {
   [[nodiscard]] double length() const { return max - min; }
 };
 
-enum class ValueType : uint8_t { real, integer, boolean, vec2, interval, choice, text };
+enum class ValueType : uint8_t { real, integer, boolean, vec2, interval, choice, text, numbers, points };
 [[nodiscard]] std::string_view type_name(ValueType t);  // "number", "integer", "true or false", ...
 
 // Names of an enum's values, in the order of the enum: found by ADL as `choice_names(E{})`.
@@ -134,6 +134,8 @@ constexpr ValueType value_type_of() {
   else if constexpr (std::is_same_v<T, Vec2>) return ValueType::vec2;
   else if constexpr (std::is_same_v<T, Interval>) return ValueType::interval;
   else if constexpr (std::is_same_v<T, std::string>) return ValueType::text;
+  else if constexpr (std::is_same_v<T, std::vector<double>>) return ValueType::numbers;
+  else if constexpr (std::is_same_v<T, std::vector<Vec2>>) return ValueType::points;
   else {
     static_assert(NamedEnum<T>, "a parameter is a double, int, bool, Vec2, Interval, string or an enum with choice_names()");
     return ValueType::choice;
@@ -146,6 +148,10 @@ json to_json(const T& v) {
     return json::array({v.x, v.y});
   } else if constexpr (std::is_same_v<T, Interval>) {
     return json::array({v.min, v.max});
+  } else if constexpr (std::is_same_v<T, std::vector<Vec2>>) {
+    json out = json::array();
+    for (const auto& p : v) out.push_back(json::array({p.x, p.y}));
+    return out;
   } else if constexpr (std::is_enum_v<T>) {
     return std::string(choice_names(v)[std::size_t(v)]);
   } else {
@@ -159,6 +165,9 @@ void from_json(const json& j, T& out) {
     out = {j[0].get<double>(), j[1].get<double>()};
   } else if constexpr (std::is_same_v<T, Interval>) {
     out = {j[0].get<double>(), j[1].get<double>()};
+  } else if constexpr (std::is_same_v<T, std::vector<Vec2>>) {
+    out.clear();
+    for (const auto& p : j) out.push_back({p[0].get<double>(), p[1].get<double>()});
   } else if constexpr (std::is_enum_v<T>) {
     const auto names = choice_names(out);
     const auto name = j.get<std::string>();
@@ -235,6 +244,24 @@ Violation check_value(const Parameter<S>& p, const json& v) {
       return {v.is_boolean() ? "" : "must be true or false"};
     case ValueType::text:
       return {v.is_string() ? "" : "must be a string"};
+    case ValueType::numbers:
+    case ValueType::points: {
+      const bool points = p.type == ValueType::points;
+      if (!v.is_array() || v.empty()) return {points ? "must be a non-empty list of [x, y]" : "must be a non-empty list of numbers"};
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        const json& e = v[k];
+        if (points && (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number())) {
+          return {"entry " + std::to_string(k) + " must be a pair of numbers [x, y]"};
+        }
+        if (!points && !e.is_number()) return {"entry " + std::to_string(k) + " must be a number"};
+        for (const json& x : points ? e : json::array({e})) {
+          if (std::string broken = p.rule.violation(x.get<double>()); !broken.empty()) {
+            return {"entry " + std::to_string(k) + " " + broken};
+          }
+        }
+      }
+      return {};
+    }
     case ValueType::choice: {
       std::string list;
       for (const auto& c : p.choices) list += (list.empty() ? "" : ", ") + std::string(c);
@@ -290,6 +317,20 @@ void append_numbers(const std::vector<Parameter<S>>& table, const S& s, std::str
         break;
       case ValueType::text:
         break;  // names and descriptions do not identify the physics
+      case ValueType::numbers:
+      case ValueType::points: {
+        int k = 0;
+        for (const json& e : v) {
+          if (e.is_array()) {
+            out.emplace_back(key + "[" + std::to_string(k) + "].x", e[0].get<double>());
+            out.emplace_back(key + "[" + std::to_string(k) + "].y", e[1].get<double>());
+          } else {
+            out.emplace_back(key + "[" + std::to_string(k) + "]", e.get<double>());
+          }
+          ++k;
+        }
+        break;
+      }
       case ValueType::boolean:
         out.emplace_back(key, v.get<bool>() ? 1.0 : 0.0);
         break;

@@ -26,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 npy::RecordTable make_body_table() {
   return npy::RecordTable({{"t", 'f'}, {"body", 'i'}, {"x", 'f'}, {"y", 'f'}, {"theta", 'f'}, {"vx", 'f'},
                            {"vy", 'f'}, {"omega", 'f'}, {"fx", 'f'}, {"fy", 'f'}, {"torque", 'f'},
-                           {"contact_fx", 'f'}, {"contact_fy", 'f'}});
+                           {"contact_fx", 'f'}, {"contact_fy", 'f'}, {"contact_torque", 'f'}});
 }
 
 npy::RecordTable make_fluid_table() {
@@ -47,7 +47,7 @@ void record_bodies(const Simulation& sim, npy::RecordTable& table) {
     const auto& b = bodies[k];
     table.append({sim.time(), int32_t(k), b.state.position.x, b.state.position.y, b.state.angle, b.state.velocity.x,
                   b.state.velocity.y, b.state.angular_velocity, b.force.x, b.force.y, b.torque, b.contact_force.x,
-                  b.contact_force.y});
+                  b.contact_force.y, b.contact_torque});
   }
 }
 

@@ -4,7 +4,7 @@
 //                       the keys `particles`, `steps` and `wall_seconds`
 //   OUT/bodies.npy      structured array, one row per body per record: t [s], body, x, y [m],
 //                       theta [rad], vx, vy [m/s], omega [rad/s], fx, fy [N/m], torque [N],
-//                       contact_fx, contact_fy [N/m]
+//                       contact_fx, contact_fy [N/m], contact_torque [N]
 //   OUT/fluid.npy       structured array, one row per record (with bodies.npy's): t [s], mass
 //                       [kg/m], momentum_x, momentum_y [kg/s], kinetic_energy [J/m], max_speed
 //                       [m/s], mean_density, min_density, max_density [kg/m^3] over the fluid

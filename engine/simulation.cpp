@@ -120,6 +120,13 @@ void Simulation::add_wall_segment(int32_t wall, Vec2 a, Vec2 b, Vec2 normal) {
 
 int32_t Simulation::add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial,
                              bool fixed) {
+  PrescribedMotion motion;
+  if (fixed) motion.kind = PrescribedMotion::Kind::constant;
+  return add_body(std::move(shape), density, initial, motion);
+}
+
+int32_t Simulation::add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial,
+                             const PrescribedMotion& motion) {
   if (prepared_) throw std::logic_error("particles and bodies must be added before the first step");
   if (!shape) throw std::invalid_argument("add_body: no shape");
   if (!(density > 0) || !std::isfinite(density)) {
@@ -129,8 +136,15 @@ int32_t Simulation::add_body(std::shared_ptr<const BodyShape> shape, double dens
   body.shape = std::move(shape);
   body.density = density;
   body.state = initial;
-  body.state_n = initial;
-  body.fixed = fixed;
+  body.motion = motion;
+  if (motion.active() && motion.kind != PrescribedMotion::Kind::constant) {  // the motion's own start
+    body.state.velocity = motion.velocity(0);
+    body.state.angular_velocity = motion.angular_velocity(0);
+    body.acceleration = motion.acceleration(0);
+    body.angular_acceleration = motion.angular_acceleration(0);
+  }
+  body.state_n = body.state;
+  body.start = body.state;
   bodies_.push_back(body);
   const auto index = static_cast<int32_t>(bodies_.size()) - 1;
   const auto& b = bodies_.back();
@@ -138,12 +152,13 @@ int32_t Simulation::add_body(std::shared_ptr<const BodyShape> shape, double dens
     SurfaceSamples markers = b.shape->surface(params_.ib_marker_spacing_dx0 * params_.dx0);
     const double retraction = params_.ib_marker_retraction_dx0 * params_.dx0;
     if (retraction > 0) {
-      if (retraction >= 0.5 * b.shape->bounding_radius()) {
+      if (retraction >= 0.5 * b.shape->feature_size()) {
+        const double size = b.shape->feature_size();
         bodies_.pop_back();
         throw ParameterError("solid.ib.marker_retraction_dx0", format_number(params_.ib_marker_retraction_dx0),
                              "the retraction " + format_number(retraction) +
-                                 " m must be less than half the body's bounding radius " +
-                                 format_number(b.shape->bounding_radius()) + " m");
+                                 " m must be less than half the body's radius (half-thickness) " +
+                                 format_number(size) + " m");
       }
       for (std::size_t k = 0; k < markers.points.size(); ++k)
         markers.points[k] = markers.points[k] - retraction * markers.normals[k];

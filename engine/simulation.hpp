@@ -89,7 +89,12 @@ class Simulation {
   // place); its force and torque are still computed. Returns the body index.
   int32_t add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial,
                    bool fixed = false);
-  // Planes the bodies are kept off by the contact force (the channel walls).
+  // A body whose motion is prescribed as a function of time (engine/rigid_body.hpp); a
+  // PrescribedMotion of kind none is a free body.
+  int32_t add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial,
+                   const PrescribedMotion& motion);
+  // Planes the bodies are kept off by the contact force (the channel walls; bodies are kept off
+  // each other too, engine/contact.hpp).
   void add_contact_plane(const ContactPlane& plane) { contact_planes_.push_back(plane); }
   // True if p lies inside a body or closer than `margin` to its surface (for laying out fluid).
   [[nodiscard]] bool inside_any_body(Vec2 p, double margin) const;

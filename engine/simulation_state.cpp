@@ -11,10 +11,10 @@
 namespace ibsph {
 
 // RigidBody's carried state must be saved by put_body / get_body; this trips when its size
-// changes so that a new member is not forgotten. (`fixed` is part of the case, compared through
-// describe_case(), not carried state.) The parameters need no such guard: describe_case() takes
+// changes so that a new member is not forgotten. (The motion and the start are part of the case,
+// compared through describe_case(), not carried state.) The parameters need no such guard: describe_case() takes
 // every one of them from fluid_parameter_table().
-static_assert(sizeof(RigidBody) == 192, "RigidBody changed: update put_body() / get_body()");
+static_assert(sizeof(RigidBody) == 384, "RigidBody changed: update put_body() / get_body()");
 
 namespace {
 
@@ -59,7 +59,9 @@ std::vector<std::pair<std::string, double>> Simulation::describe_case() const {
     d.emplace_back(name + " density", b.density);
     d.emplace_back(name + " area", b.shape->area());
     d.emplace_back(name + " polar moment of area", b.shape->polar_moment_of_area());
-    d.emplace_back(name + " fixed", b.fixed ? 1.0 : 0.0);
+    d.emplace_back(name + " motion", double(static_cast<int>(b.motion.kind)));
+    d.emplace_back(name + " motion frequency", b.motion.frequency);
+    d.emplace_back(name + " motion table rows", double(b.motion.table_t.size()));
   }
   return d;
 }
@@ -76,6 +78,7 @@ void put_body(CheckpointWriter& out, const RigidBody& b) {
   out.put(b.force);
   out.put(b.torque);
   out.put(b.contact_force);
+  out.put(b.contact_torque);
 }
 
 void get_body(CheckpointReader& in, RigidBody& b) {
@@ -86,6 +89,7 @@ void get_body(CheckpointReader& in, RigidBody& b) {
   b.force = in.get<Vec2>();
   b.torque = in.get<double>();
   b.contact_force = in.get<Vec2>();
+  b.contact_torque = in.get<double>();
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/contact.hpp"
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/boundary_pressure.hpp"
@@ -115,23 +116,29 @@ void Simulation::pass_boundary_kinematics() {
 
 void Simulation::pass_body_forces() {
   // Force and torque: direct method here (eqs. 16-17); with the immersed boundary they come from
-  // pass_immersed_boundary (eqs. 18-19). Then the body accelerations (eqs. 14-15).
+  // pass_immersed_boundary (eqs. 18-19). The contact forces from the walls and between bodies
+  // (docs/method.md §8.4). Then the body accelerations (eqs. 14-15).
   if (bodies_.empty()) return;
   if (params_.body_method == BodyMethod::direct) direct_body_forces();
   for (auto& b : bodies_) {
-    const double mass = b.mass();
-    // F0 = contact_force_net_weights |M - rho0 A| |g| (docs/method.md §8)
-    const double weight = std::abs(b.density - params_.rho0) * b.shape->area() * norm(params_.gravity);
-    const ContactModel contact{params_.contact_range_dx0 * params_.dx0, params_.contact_force_net_weights * weight};
-    b.contact_force = wall_contact_force(b, contact_planes_, contact);
-    if (b.fixed) {  // prescribed motion
-      b.acceleration = {};
-      b.angular_acceleration = 0;
+    b.contact_force = {};
+    b.contact_torque = 0;
+  }
+  const ContactParameters contact{params_.contact_range_dx0 * params_.dx0, params_.contact_force_net_weights,
+                                  params_.contact_force_N_m, params_.gravity, params_.rho0,
+                                  {domain_.x_min, domain_.y_min}};
+  add_contact_forces(bodies_, contact_planes_, contact, search_.periodic_box());
+  const double t_next = time_ + dt_;
+  for (auto& b : bodies_) {
+    if (b.prescribed()) {  // the motion's own acceleration at t^{n+1} (docs/method.md §8.5)
+      b.acceleration = b.motion.acceleration(t_next);
+      b.angular_acceleration = b.motion.angular_acceleration(t_next);
       continue;
     }
+    const double mass = b.mass();
     const Vec2 net_weight = (mass - params_.rho0 * b.shape->area()) * params_.gravity;  // §8.2, §6.2
     b.acceleration = (1.0 / mass) * (b.force + net_weight + b.contact_force);  // eq. 14
-    b.angular_acceleration = b.torque / b.inertia();                            // eq. 15
+    b.angular_acceleration = (b.torque + b.contact_torque) / b.inertia();    // eq. 15
   }
 }
 
@@ -174,7 +181,7 @@ void Simulation::pass_immersed_boundary() {
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     const auto& b = bodies_[k];
     const BodyState& base = corrector ? b.state_n : b.state;
-    if (b.fixed) {
+    if (b.prescribed()) {  // the prescribed velocity at t^{n+1}, the time level of V*_j
       ib_targets_[k] = {b.state.velocity, b.state.angular_velocity};
     } else {
       ib_targets_[k] = {base.velocity + dt_ * b.acceleration, base.angular_velocity + dt_ * b.angular_acceleration};
@@ -242,6 +249,7 @@ void Simulation::pass_boundary_pressure() {
       {store_[bxx_], store_[bxy_], store_[byy_]},
       store_[core_.rho],
       store_[core_.kind],
+      store_[core_.owner],
       {store_[core_.nx], store_[core_.ny]},
       {store_[bax_], store_[bay_]},
       {store_[lap_vx_], store_[lap_vy_]},
@@ -335,8 +343,12 @@ void Simulation::update_stage(Stage stage) {
   }
   // Bodies, the same predictor-corrector on velocities (§10.2).
   for (auto& b : bodies_) {
-    if (b.fixed) {  // prescribed motion: velocities stay as given
+    if (b.prescribed()) {  // the velocities at t^{n+1} (constant: as given)
       b.state_n = b.state;
+      if (b.motion.kind != PrescribedMotion::Kind::constant) {
+        b.state.velocity = b.motion.velocity(time_ + dt);
+        b.state.angular_velocity = b.motion.angular_velocity(time_ + dt);
+      }
       continue;
     }
     if (stage == Stage::predictor) {

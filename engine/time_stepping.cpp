@@ -176,10 +176,16 @@ void Simulation::move_bodies_and_wrap() {
   const int32_t n = store_.size();
   const double dt = dt_;
   const auto box = search_.periodic_box();
-  // Bodies: X^{n+1} = X^n + dt V^{n+1}, theta likewise; their particles follow rigidly.
+  // Bodies: X^{n+1} = X^n + dt V^{n+1}, theta likewise, or the prescribed position at t^{n+1};
+  // their particles follow rigidly.
   for (auto& b : bodies_) {
-    b.state.position += dt * b.state.velocity;
-    b.state.angle += dt * b.state.angular_velocity;
+    if (b.prescribed() && b.motion.kind != PrescribedMotion::Kind::constant) {
+      b.state.position = b.start.position + b.motion.displacement(time_ + dt);
+      b.state.angle = b.start.angle + b.motion.rotation(time_ + dt);
+    } else {
+      b.state.position += dt * b.state.velocity;
+      b.state.angle += dt * b.state.angular_velocity;
+    }
     if (box.lx > 0) b.state.position.x -= box.lx * std::floor((b.state.position.x - domain_.x_min) * box.inv_lx);
     if (box.ly > 0) b.state.position.y -= box.ly * std::floor((b.state.position.y - domain_.y_min) * box.inv_ly);
   }

@@ -21,6 +21,8 @@ void boundary_pressure(const PairContext& ctx, const BoundaryPressureIn& in, std
         if (j == i) continue;
         const bool fluid = in.kind[j] == 0;
         if (!fluid && nx * in.normal.x[j] + ny * in.normal.y[j] >= in.facing_cos) continue;
+        // A convex body does not face itself: the two sides of a sharp corner are one surface.
+        if (!fluid && in.kind[i] == body_kind && in.kind[j] == body_kind && in.owner[j] == in.owner[i]) continue;
         double dx = xi - ctx.x[j], dy = yi - ctx.y[j];
         ctx.box.minimum_image(dx, dy);
         const double r = std::sqrt(dx * dx + dy * dy);

@@ -1,5 +1,6 @@
-// Rigid bodies with the direct boundary treatment (issue 5): shape properties, contact force,
-// and a body at rest in fluid at rest staying at rest.
+// Rigid bodies with the direct boundary treatment: the circle's surface ring, and a body at rest in
+// fluid at rest staying at rest (its companion that fails without coupling: tests/test_coupling.cpp;
+// the contact forces: tests/test_contact.cpp).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -8,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/case_builder.hpp"
+#include "engine/shapes.hpp"
 #include "engine/simulation.hpp"
 #include "engine/rigid_body.hpp"
 
@@ -36,22 +38,6 @@ TEST_CASE("circle: mass properties and surface samples", "[bodies]") {
   REQUIRE_THROWS_WITH(Circle(-1.0), Catch::Contains("-1"));
 }
 
-TEST_CASE("body-wall contact force: zero beyond the range, repulsive and growing inside it", "[bodies]") {
-  RigidBody b;
-  b.shape = std::make_shared<Circle>(1.0);
-  b.density = 1;
-  const std::vector<ContactPlane> floor{{{0, 0}, {0, 1}}};
-  const ContactModel model{0.1, 5.0};
-  b.state.position = {0, 1.2};
-  REQUIRE(wall_contact_force(b, floor, model).y == 0);
-  b.state.position = {0, 1.05};
-  const double half = wall_contact_force(b, floor, model).y;
-  REQUIRE(half == Approx(5.0 * 0.25));
-  b.state.position = {0, 1.0};
-  REQUIRE(wall_contact_force(b, floor, model).y == Approx(5.0));
-  REQUIRE(wall_contact_force(b, floor, model).x == 0);
-}
-
 TEST_CASE("a body at rest in fluid at rest, without gravity, stays at rest", "[bodies]") {
   // A closed box with a background pressure, so that the boundary pressures (eq. 13) and the
   // surface force sums (eqs. 16-17) are exercised with non-zero values: the body's pressure
@@ -77,4 +63,38 @@ TEST_CASE("a body at rest in fluid at rest, without gravity, stays at rest", "[b
   REQUIRE(speed < 1e-12);  // issue 5, item 5
   REQUIRE(std::abs(body.state.angular_velocity) * radius < 1e-12);
   REQUIRE(sim.monitor().max_speed < 1e-12);
+}
+
+TEST_CASE("a body of any shape at rest in fluid at rest stays at rest, sharp corners included", "[bodies]") {
+  // The same box and background pressure, with the other shapes, tilted. The pressure force on a
+  // body at rest is -P0 sum n dS: zero because the samples' n dS close up exactly (a sharp
+  // corner's sample carries the two half intervals, body_shape.hpp; docs/method.md §7.3), and so
+  // is its torque; any error of the corner treatment in eq. 13 would set the body moving.
+  const double dx = 2.5e-4, side = 0.01;
+  const std::vector<std::pair<const char*, std::shared_ptr<const BodyShape>>> shapes{
+      {"square", std::make_shared<Rectangle>(0.0015, 0.0015)},
+      {"rounded rectangle", std::make_shared<Rectangle>(0.002, 0.001, 0.0004)},
+      {"ellipse", std::make_shared<Ellipse>(0.002, 0.001)},
+      {"triangle", std::make_shared<ConvexPolygon>(std::vector<Vec2>{{-0.002, -0.0012}, {0.0021, -0.001}, {0, 0.0018}})},
+  };
+  for (const auto& [name, shape] : shapes) {
+    INFO(name);
+    FluidParameters p;
+    p.dx0 = dx;
+    p.rho0 = 1000;
+    p.mu = 0.01;
+    p.p0 = 100;
+    const DomainSpec box{{0, side}, {0, side}};
+    Simulation sim(p, search_domain_for(box, dx));
+    add_box_walls(sim, box, WallSpec{});
+    sim.add_body(shape, 1000, BodyState{{0.5 * side, 0.5 * side}, 0.3});
+    fill_fluid(sim, box, {}, {});
+    for (int k = 0; k < 300; ++k) sim.step();
+    const auto& body = sim.bodies()[0];
+    std::printf("%s at rest, 300 steps: |v| = %.3e m/s, |omega| = %.3e rad/s, max fluid |V| = %.3e m/s\n", name,
+                norm(body.state.velocity), std::abs(body.state.angular_velocity), sim.monitor().max_speed);
+    CHECK(norm(body.state.velocity) < 1e-12);
+    CHECK(std::abs(body.state.angular_velocity) * shape->bounding_radius() < 1e-12);
+    CHECK(sim.monitor().max_speed < 1e-12);
+  }
 }

@@ -1,0 +1,244 @@
+#include "engine/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace ibsph {
+
+namespace {
+
+Vec2 unit(Vec2 v) {
+  const double n = norm(v);
+  return n > 0 ? (1.0 / n) * v : Vec2{1, 0};
+}
+
+// A body's support point in the world frame (b shifted by `image`).
+Vec2 world_support(const RigidBody& b, Vec2 direction, Vec2 image) {
+  return b.state.position + image + rotate(b.shape->support(rotate(direction, -b.state.angle)), b.state.angle);
+}
+
+// The point of the simplex (1 to 3 points of the Minkowski difference) closest to the origin, with
+// its barycentric weights; the simplex is reduced to the points that carry it.
+struct Simplex {
+  Vec2 w[3], a[3], b[3];  // w = a - b
+  double lambda[3] = {1, 0, 0};
+  int size = 0;
+};
+
+Vec2 closest_to_origin(Simplex& s) {
+  if (s.size == 1) {
+    s.lambda[0] = 1;
+    return s.w[0];
+  }
+  if (s.size == 2) {
+    const Vec2 d = s.w[1] - s.w[0];
+    const double t = std::clamp(-dot(s.w[0], d) / dot(d, d), 0.0, 1.0);
+    if (t <= 0) {
+      s.size = 1;
+      s.lambda[0] = 1;
+      return s.w[0];
+    }
+    if (t >= 1) {
+      s.w[0] = s.w[1], s.a[0] = s.a[1], s.b[0] = s.b[1];
+      s.size = 1;
+      s.lambda[0] = 1;
+      return s.w[0];
+    }
+    s.lambda[0] = 1 - t, s.lambda[1] = t;
+    return s.w[0] + t * d;
+  }
+  // A triangle: the origin inside (distance 0), or the closest point on one of its edges.
+  const double area = cross(s.w[1] - s.w[0], s.w[2] - s.w[0]);
+  const double l0 = cross(s.w[1], s.w[2]) / area, l1 = cross(s.w[2], s.w[0]) / area, l2 = cross(s.w[0], s.w[1]) / area;
+  if (l0 >= 0 && l1 >= 0 && l2 >= 0) {
+    s.lambda[0] = l0, s.lambda[1] = l1, s.lambda[2] = l2;
+    return {0, 0};
+  }
+  double best = std::numeric_limits<double>::infinity();
+  Simplex keep = s;
+  Vec2 point{};
+  for (int drop = 0; drop < 3; ++drop) {
+    Simplex edge;
+    edge.size = 2;
+    int k = 0;
+    for (int j = 0; j < 3; ++j) {
+      if (j == drop) continue;
+      edge.w[k] = s.w[j], edge.a[k] = s.a[j], edge.b[k] = s.b[j];
+      ++k;
+    }
+    const Vec2 p = closest_to_origin(edge);
+    if (dot(p, p) < best) {
+      best = dot(p, p);
+      keep = edge;
+      point = p;
+    }
+  }
+  s = keep;
+  return point;
+}
+
+}  // namespace
+
+ClosestPoints gjk_closest_points(const std::function<Vec2(Vec2)>& support_a, const std::function<Vec2(Vec2)>& support_b,
+                                 Vec2 centre_a, Vec2 centre_b) {
+  Simplex s;
+  Vec2 d = centre_b - centre_a;
+  if (!(norm(d) > 0)) d = {1, 0};
+  s.a[0] = support_a(d);
+  s.b[0] = support_b(-1.0 * d);
+  s.w[0] = s.a[0] - s.b[0];
+  s.size = 1;
+  Vec2 v = s.w[0];
+  const double scale = std::max({norm(s.w[0]), norm(centre_b - centre_a), 1e-300});
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    if (norm(v) <= 1e-12 * scale) break;  // touching or overlapping
+    const Vec2 a = support_a(-1.0 * v), b = support_b(v), w = a - b;
+    // No point of the difference set is closer along -v than v itself: converged (relative 1e-12
+    // of |v|^2, the bound for smooth shapes, which GJK approaches geometrically).
+    if (dot(v, v) - dot(v, w) <= 1e-12 * dot(v, v)) break;
+    s.w[s.size] = w, s.a[s.size] = a, s.b[s.size] = b;
+    ++s.size;
+    v = closest_to_origin(s);
+  }
+  ClosestPoints out;
+  for (int k = 0; k < s.size; ++k) {
+    out.on_a += s.lambda[k] * s.a[k];
+    out.on_b += s.lambda[k] * s.b[k];
+  }
+  out.distance = norm(v) <= 1e-12 * scale ? 0.0 : norm(v);
+  return out;
+}
+
+ContactGeometry body_plane_contact(const RigidBody& body, const ContactPlane& plane) {
+  // The body's extent against the plane's normal; for a circle exactly its radius.
+  const Vec2 inward = -1.0 * plane.normal;
+  const Vec2 local = rotate(inward, -body.state.angle);
+  ContactGeometry g;
+  g.gap = dot(body.state.position - plane.point, plane.normal) - body.shape->support_extent(local);
+  g.point_a = body.state.position + rotate(body.shape->support(local), body.state.angle);
+  g.point_b = g.point_a - g.gap * plane.normal;
+  g.normal = inward;  // from the body to the wall
+  return g;
+}
+
+ContactGeometry body_body_contact(const RigidBody& a, const RigidBody& b, Vec2 image) {
+  ContactGeometry g;
+  const auto sa = [&](Vec2 d) { return world_support(a, d, {}); };
+  const auto sb = [&](Vec2 d) { return world_support(b, d, image); };
+  const Vec2 cb = b.state.position + image;
+  const ClosestPoints c = gjk_closest_points(sa, sb, a.state.position, cb);
+  if (c.distance > 0) {
+    g.gap = c.distance;
+    g.point_a = c.on_a;
+    g.point_b = c.on_b;
+    g.normal = (1.0 / c.distance) * (c.on_b - c.on_a);
+    return g;
+  }
+  // Overlapping: the deepest sample of either surface inside the other shape.
+  g.gap = 0;
+  g.normal = unit(cb - a.state.position);
+  g.point_a = g.point_b = 0.5 * (a.state.position + cb);
+  const auto deepest = [&](const RigidBody& from, Vec2 from_shift, const RigidBody& into, Vec2 into_shift, bool from_is_a) {
+    const SurfaceSamples s = from.shape->surface(from.shape->perimeter() / 256);
+    for (const auto& p_local : s.points) {
+      const Vec2 p = from.state.position + from_shift + rotate(p_local, from.state.angle);
+      const Vec2 q = rotate(p - into.state.position - into_shift, -into.state.angle);
+      const SurfacePoint sp = into.shape->closest_point(q);
+      if (sp.signed_distance < g.gap) {
+        g.gap = sp.signed_distance;
+        const Vec2 n_into = rotate(sp.normal, into.state.angle);  // outward of `into`
+        const Vec2 on_into = into.state.position + into_shift + rotate(sp.point, into.state.angle);
+        g.normal = from_is_a ? -1.0 * n_into : n_into;
+        g.point_a = from_is_a ? p : on_into;
+        g.point_b = from_is_a ? on_into : p;
+      }
+    }
+  };
+  deepest(a, {}, b, image, true);
+  deepest(b, image, a, {}, false);
+  return g;
+}
+
+double net_weight(const RigidBody& b, double rho0, Vec2 gravity) {
+  return std::abs(b.density - rho0) * b.shape->area() * norm(gravity);
+}
+
+void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<ContactPlane>& planes,
+                        const ContactParameters& p, const kernels::PeriodicBox& box) {
+  if (!(p.range > 0)) return;
+  const auto repulsion = [&](double gap, double scale) {
+    const double depth = (p.range - gap) / p.range;  // 0 at the edge of the range, 1 at contact
+    return scale * depth * depth;
+  };
+  const auto scale_of = [&](double weight) { return std::max(p.force_net_weights * weight, p.force_N_m); };
+  // Walls: each plane pushes along its normal at the body's support point.
+  for (auto& b : bodies) {
+    const double scale = scale_of(net_weight(b, p.rho0, p.gravity));
+    if (scale == 0) continue;
+    for (const auto& plane : planes) {
+      const ContactGeometry g = body_plane_contact(b, plane);
+      if (g.gap >= p.range) continue;
+      const Vec2 f = repulsion(g.gap, scale) * plane.normal;
+      b.contact_force += f;
+      b.contact_torque += cross(g.point_a - b.state.position, f);
+    }
+  }
+  if (bodies.size() < 2) return;
+  // Bodies: pairs from neighbouring cells of a uniform grid, cells at least as wide as the largest
+  // body plus the range, so that every pair within the range is in neighbouring cells; along a
+  // periodic direction the cells tile the period (and wrap).
+  double reach = 0;
+  for (const auto& b : bodies) reach = std::max(reach, 2 * b.shape->bounding_radius());
+  const double cell = reach + p.range;
+  const int64_t nx = box.lx > 0 ? int64_t(std::floor(box.lx / cell)) : 0, ny = box.ly > 0 ? int64_t(std::floor(box.ly / cell)) : 0;
+  const double wx = nx > 0 ? box.lx / double(nx) : cell, wy = ny > 0 ? box.ly / double(ny) : cell;
+  // Fewer than three cells along a period: the neighbours of a cell would repeat; test every pair.
+  const bool all_pairs = (box.lx > 0 && nx < 3) || (box.ly > 0 && ny < 3);
+  const auto key = [](int64_t i, int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
+  const auto wrap = [](int64_t i, int64_t n) { return n > 0 ? ((i % n) + n) % n : i; };
+  std::unordered_map<int64_t, std::vector<int32_t>> grid;
+  std::vector<std::pair<int64_t, int64_t>> cell_of(bodies.size());
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const auto i = wrap(int64_t(std::floor((bodies[k].state.position.x - p.origin.x) / wx)), nx);
+    const auto j = wrap(int64_t(std::floor((bodies[k].state.position.y - p.origin.y) / wy)), ny);
+    cell_of[k] = {i, j};
+    grid[key(i, j)].push_back(int32_t(k));
+  }
+  const auto pair = [&](std::size_t ka, std::size_t kb) {
+    RigidBody& a = bodies[ka];
+    RigidBody& b = bodies[kb];
+    double dx = b.state.position.x - a.state.position.x, dy = b.state.position.y - a.state.position.y;
+    const double cx = dx, cy = dy;
+    box.minimum_image(dx, dy);
+    const Vec2 image{dx - cx, dy - cy};
+    if (std::hypot(dx, dy) > a.shape->bounding_radius() + b.shape->bounding_radius() + p.range) return;
+    const double scale = scale_of(std::max(net_weight(a, p.rho0, p.gravity), net_weight(b, p.rho0, p.gravity)));
+    if (scale == 0) return;
+    const ContactGeometry g = body_body_contact(a, b, image);
+    if (g.gap >= p.range) return;
+    const Vec2 f = repulsion(g.gap, scale) * g.normal;  // on b, from a
+    b.contact_force += f;
+    b.contact_torque += cross(g.point_b - (b.state.position + image), f);
+    a.contact_force += -1.0 * f;
+    a.contact_torque += cross(g.point_a - a.state.position, -1.0 * f);
+  };
+  for (std::size_t ka = 0; ka < bodies.size(); ++ka) {
+    if (all_pairs) {
+      for (std::size_t kb = ka + 1; kb < bodies.size(); ++kb) pair(ka, kb);
+      continue;
+    }
+    const auto [i, j] = cell_of[ka];
+    for (int64_t di = -1; di <= 1; ++di) {
+      for (int64_t dj = -1; dj <= 1; ++dj) {
+        const auto it = grid.find(key(wrap(i + di, nx), wrap(j + dj, ny)));
+        if (it == grid.end()) continue;
+        for (const int32_t kb : it->second)
+          if (std::size_t(kb) > ka) pair(ka, std::size_t(kb));
+      }
+    }
+  }
+}
+
+}  // namespace ibsph

@@ -1,0 +1,64 @@
+#pragma once
+// Contact between bodies, and between a body and the walls, from their true shapes
+// (docs/method.md §8.4): the gap s between the two surfaces and the pair of closest points, and a
+// short-range repulsion in the style of Glowinski et al. (2001) acting at the contact point, along
+// the contact normal, so that it exerts a torque:
+//     F = F0 ((range - s) / range)^2   for s < range (0 otherwise),
+// F0 = force_net_weights max(W_a, W_b), W = |M - rho0 A| |g| the body's net weight (a wall has
+// none), or force_N_m where that is larger. The gap is exact for separated convex shapes (GJK on
+// their support functions); for overlapping ones it is the deepest penetration of one surface's
+// samples into the other shape (negative).
+//
+// Cost: bodies are binned in a uniform grid of cells as wide as the largest body plus the range,
+// and only pairs in neighbouring cells are tested, so a stage costs O(bodies + close pairs), not
+// O(bodies^2).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "engine/rigid_body.hpp"
+#include "kernels/neighbour_blocks.hpp"
+
+namespace ibsph {
+
+// The closest points of two convex sets given by their support functions (the point of the set
+// farthest along a direction), by GJK (Gilbert, Johnson & Keerthi 1988) in 2D. distance = 0 when
+// they touch or overlap (the points are then not meaningful).
+struct ClosestPoints {
+  Vec2 on_a, on_b;
+  double distance = 0;
+};
+ClosestPoints gjk_closest_points(const std::function<Vec2(Vec2)>& support_a, const std::function<Vec2(Vec2)>& support_b,
+                                 Vec2 centre_a, Vec2 centre_b);
+
+// The contact geometry of two bodies (b shifted by `image`, a periodic translation) or of a body
+// and a wall segment: the gap (negative: overlap), the contact points on each surface and the unit
+// normal pointing from a to b.
+struct ContactGeometry {
+  double gap = 0;
+  Vec2 point_a, point_b;
+  Vec2 normal;
+};
+ContactGeometry body_body_contact(const RigidBody& a, const RigidBody& b, Vec2 image = {});
+// A plane (point, normal into the fluid): the body's support point against it.
+ContactGeometry body_plane_contact(const RigidBody& body, const ContactPlane& plane);
+
+struct ContactParameters {
+  double range = 0;              // [m]
+  double force_net_weights = 0;  // F0 in net weights of the heavier body of the pair
+  double force_N_m = 0;          // F0 at least this [N/m]
+  Vec2 gravity{};
+  double rho0 = 0;
+  Vec2 origin{};  // the domain's lower corner (a periodic direction's cells start there)
+};
+
+// The net weight |M - rho0 A| |g| of a body [N/m].
+double net_weight(const RigidBody& b, double rho0, Vec2 gravity);
+
+// Contact forces and torques on every body from the walls (planes) and from the other bodies,
+// added to the bodies' contact_force and contact_torque (which the caller zeroes). Periodic
+// directions of `box` are taken into account for body pairs.
+void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<ContactPlane>& planes,
+                        const ContactParameters& p, const kernels::PeriodicBox& box);
+
+}  // namespace ibsph

@@ -1,0 +1,148 @@
+// Contact from the true shapes (engine/contact.hpp): GJK's closest points against a brute-force
+// search over dense boundary samples; the repulsion law, its direction, its point of action (a
+// torque for an off-centre contact) and action and reaction between bodies; the broad phase
+// finding exactly the pairs a test of all pairs finds.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <random>
+
+#include "engine/contact.hpp"
+
+using namespace ibsph;
+
+namespace {
+
+RigidBody body(std::shared_ptr<const BodyShape> shape, Vec2 position, double angle, double density = 2000) {
+  RigidBody b;
+  b.shape = std::move(shape);
+  b.density = density;
+  b.state.position = position;
+  b.state.angle = angle;
+  return b;
+}
+
+// The smallest distance between two bodies' surfaces, by brute force over dense samples.
+double brute_gap(const RigidBody& a, const RigidBody& b) {
+  const auto sa = a.shape->surface(a.shape->perimeter() / 2000), sb = b.shape->surface(b.shape->perimeter() / 2000);
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& p : sa.points)
+    for (const auto& q : sb.points) best = std::min(best, norm(a.to_world(p) - b.to_world(q)));
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("contact: GJK gives the gap between shapes that a brute-force search gives", "[contact]") {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> angle(0, 2 * std::numbers::pi), where(-0.6, 0.6);
+  const std::vector<std::shared_ptr<const BodyShape>> shapes{
+      std::make_shared<Circle>(0.2), std::make_shared<Ellipse>(0.3, 0.1), std::make_shared<Rectangle>(0.25, 0.1, 0.03),
+      std::make_shared<Rectangle>(0.2, 0.15), std::make_shared<ConvexPolygon>(std::vector<Vec2>{{0, 0}, {0.4, 0}, {0.1, 0.3}})};
+  int separated = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const RigidBody a = body(shapes[std::size_t(trial) % shapes.size()], {0, 0}, angle(rng));
+    const RigidBody b = body(shapes[std::size_t(trial / 5) % shapes.size()], {0.5 + where(rng), where(rng)}, angle(rng));
+    const ContactGeometry g = body_body_contact(a, b);
+    const double brute = brute_gap(a, b);
+    INFO("trial " << trial << ": gap " << g.gap << ", brute force " << brute);
+    // The samples are perimeter / 2000 apart: the brute-force gap is exact to a spacing.
+    const double spacing = std::max(a.shape->perimeter(), b.shape->perimeter()) / 2000;
+    if (brute > 2 * spacing) {
+      ++separated;
+      CHECK(std::abs(g.gap - brute) <= spacing);
+      // The contact points lie on the surfaces and the normal joins them.
+      CHECK(std::abs(a.shape->signed_distance(rotate(g.point_a - a.state.position, -a.state.angle))) < 1e-9);
+      CHECK(std::abs(b.shape->signed_distance(rotate(g.point_b - b.state.position, -b.state.angle))) < 1e-9);
+      CHECK(norm(g.point_b - g.point_a - g.gap * g.normal) < 1e-9);
+    } else if (brute < 0.5 * spacing) {
+      CHECK(g.gap <= spacing);  // touching or overlapping: no gap
+    }
+  }
+  CHECK(separated > 50);
+}
+
+TEST_CASE("contact: the repulsion pushes apart along the normal, at the contact point, and nothing beyond range",
+          "[contact]") {
+  const ContactParameters p{0.1, 10, 0, {0, -9.81}, 1000, {}};
+  SECTION("a circle over the floor: the law of docs/method.md §8.4, no torque") {
+    std::vector<RigidBody> bodies{body(std::make_shared<Circle>(1.0), {0, 1.05}, 0)};
+    const std::vector<ContactPlane> floor{{{0, 0}, {0, 1}}};
+    add_contact_forces(bodies, floor, p, {});
+    const double f0 = 10 * net_weight(bodies[0], 1000, {0, -9.81});
+    CHECK(bodies[0].contact_force.y == Approx(f0 * 0.25));  // gap 0.05 of a range 0.1
+    CHECK(bodies[0].contact_force.x == 0);
+    CHECK(bodies[0].contact_torque == 0);
+    bodies[0].contact_force = {};
+    bodies[0].state.position.y = 1.2;
+    add_contact_forces(bodies, floor, p, {});
+    CHECK(bodies[0].contact_force.y == 0);
+  }
+  SECTION("a tilted rectangle on the floor touches with a corner: a torque that rights it") {
+    std::vector<RigidBody> bodies{body(std::make_shared<Rectangle>(0.5, 0.1), {0, 0}, 0.2)};
+    // The lowest corner, at angle 0.2: (0.5, -0.1) rotated is below the centre by 0.5 sin 0.2 + 0.1 cos 0.2.
+    bodies[0].state.position.y = 0.5 * std::sin(0.2) + 0.1 * std::cos(0.2) + 0.05;
+    const std::vector<ContactPlane> floor{{{0, 0}, {0, 1}}};
+    add_contact_forces(bodies, floor, p, {});
+    CHECK(bodies[0].contact_force.y > 0);
+    // The corner touching is the one at -x (rotated by +0.2 the -x corner goes down): the upward
+    // force there turns the body clockwise (negative torque), back toward lying flat.
+    CHECK(bodies[0].contact_torque < 0);
+  }
+  SECTION("two bodies: equal and opposite forces along the line of the closest points") {
+    std::vector<RigidBody> bodies{body(std::make_shared<Ellipse>(0.3, 0.1), {0, 0}, 0.3),
+                                  body(std::make_shared<Circle>(0.1), {0.45, 0.1}, 0)};
+    const ContactGeometry g = body_body_contact(bodies[0], bodies[1]);
+    REQUIRE(g.gap > 0);
+    REQUIRE(g.gap < 0.1);
+    add_contact_forces(bodies, {}, p, {});
+    const Vec2 sum = bodies[0].contact_force + bodies[1].contact_force;
+    CHECK(norm(sum) < 1e-12 * norm(bodies[0].contact_force));
+    CHECK(dot(bodies[1].contact_force, g.normal) > 0);  // b pushed away from a
+    CHECK(std::abs(cross(bodies[1].contact_force, g.normal)) < 1e-12 * norm(bodies[1].contact_force));
+    // The force acts at the contact point: its torque about each centroid.
+    CHECK(bodies[0].contact_torque == Approx(cross(g.point_a - bodies[0].state.position, bodies[0].contact_force)));
+    CHECK(bodies[1].contact_torque == Approx(cross(g.point_b - bodies[1].state.position, bodies[1].contact_force)).margin(1e-15));
+  }
+}
+
+TEST_CASE("contact: the broad phase finds exactly the pairs that testing all pairs finds", "[contact]") {
+  // 300 circles and ellipses scattered in a box periodic in x: the grid's forces equal a sum over
+  // every pair (the same pair law, the minimum image), to round-off.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> x(0, 10), y(0, 4), a(0, 6.3);
+  std::vector<RigidBody> bodies;
+  for (int k = 0; k < 300; ++k) {
+    auto shape = k % 2 ? std::shared_ptr<const BodyShape>(std::make_shared<Circle>(0.1))
+                       : std::shared_ptr<const BodyShape>(std::make_shared<Ellipse>(0.15, 0.06));
+    bodies.push_back(body(shape, {x(rng), y(rng)}, a(rng)));
+  }
+  const ContactParameters p{0.05, 10, 0, {0, -9.81}, 1000, {0, 0}};
+  const auto box = kernels::PeriodicBox::make(10, 0);
+  std::vector<RigidBody> fast = bodies, all = bodies;
+  add_contact_forces(fast, {}, p, box);
+  // Every pair, directly.
+  int touching = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    for (std::size_t j = i + 1; j < all.size(); ++j) {
+      double dx = all[j].state.position.x - all[i].state.position.x, dy = all[j].state.position.y - all[i].state.position.y;
+      const double cx = dx;
+      box.minimum_image(dx, dy);
+      const ContactGeometry g = body_body_contact(all[i], all[j], {dx - cx, 0});
+      if (g.gap >= p.range) continue;
+      ++touching;
+      const double depth = (p.range - g.gap) / p.range;
+      const double f0 = 10 * std::max(net_weight(all[i], 1000, {0, -9.81}), net_weight(all[j], 1000, {0, -9.81}));
+      const Vec2 f = (f0 * depth * depth) * g.normal;
+      all[j].contact_force += f;
+      all[i].contact_force += -1.0 * f;
+    }
+  }
+  REQUIRE(touching > 10);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    INFO("body " << k);
+    CHECK(norm(fast[k].contact_force - all[k].contact_force) <= 1e-9 * (1 + norm(all[k].contact_force)));
+  }
+}
