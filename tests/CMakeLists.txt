@@ -23,9 +23,11 @@ add_dependencies(ibsph_tests falling_cylinder couette_migration ibsph)
 # waiting, so that busy-waiting threads never fight over the cores (tests that compare thread
 # counts set them explicitly).
 # The sanitizer build looks for memory errors and undefined behaviour in the engine: it leaves out
-# the long physics runs tagged [long] (a minute of CPU in Release, about an hour under the
-# sanitizers) and the tests tagged [scenario] that drive the scenario binaries as processes (exit
-# codes, signals, resume, analysis scripts): each of their runs takes minutes under ASan + UBSan
+# the physics runs tagged [long] (from 5 s of CPU in Release up: 50 to 100 times that under the
+# sanitizers; the start-up flows and Taylor-Green, 4-5 minutes each there, the coupling run over
+# the 900 s limit; their code paths are those of the short runs kept) and the tests tagged
+# [scenario] that drive the scenario binaries as processes (exit codes, signals, resume, analysis
+# scripts): each of their runs takes minutes under ASan + UBSan
 # (the coarse 0.05 s falling cylinder: 10 CPU minutes) and they exercise the same engine code as
 # the unit tests. A test spec that only excludes would select the hidden tests ([.flows-fine],
 # the fine-resolution convergence runs): ~[.] keeps them out as in a plain run.

@@ -80,7 +80,7 @@ Outcome run_moving_body(const std::string& method, double dx0 = 1.25e-4) {
 }  // namespace
 
 TEST_CASE("coupling: a cylinder set moving in fluid at rest hands its momentum to the fluid at the converged rate",
-          "[coupling]") {
+          "[coupling][long]") {
   for (const char* method : {"direct", "ib"}) {
     INFO(method);
     const Outcome o = run_moving_body(method);

@@ -35,6 +35,7 @@
 #include "engine/simulation.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
+#include "support/stopwatch.hpp"
 
 namespace {
 
@@ -45,16 +46,6 @@ constexpr double pi = std::numbers::pi;
 // change by summation order (the sort permutes the particles every step): relative 1e-14 is
 // round-off for the few thousand equal masses summed here (issue 4's bound).
 constexpr double mass_tolerance = 1e-14;
-
-class Stopwatch {
- public:
-  [[nodiscard]] double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 bool is_fluid(const Simulation& sim, int32_t i) {
   return sim.store()[sim.core_fields().kind][std::size_t(i)] == static_cast<uint8_t>(ParticleKind::fluid);
@@ -445,19 +436,19 @@ TEST_CASE("flows: neighbour lists with a skin hold every pair inside the support
   REQUIRE(sim.neighbour_builds() < steps);
 }
 
-TEST_CASE("flows: plane Poiseuille start-up matches the series solution, converging with resolution", "[flows]") {
+TEST_CASE("flows: plane Poiseuille start-up matches the series solution, converging with resolution", "[flows][long]") {
   const ChannelRun coarse = run_poiseuille(25);
   const ChannelRun fine = run_poiseuille(50);
   check_channel_pair(coarse, fine, "Poiseuille");
 }
 
-TEST_CASE("flows: Couette start-up matches the series solution, converging with resolution", "[flows]") {
+TEST_CASE("flows: Couette start-up matches the series solution, converging with resolution", "[flows][long]") {
   const ChannelRun coarse = run_couette(25);
   const ChannelRun fine = run_couette(50);
   check_channel_pair(coarse, fine, "Couette");
 }
 
-TEST_CASE("flows: Taylor-Green vortex kinetic energy decays at the viscous rate", "[flows]") {
+TEST_CASE("flows: Taylor-Green vortex kinetic energy decays at the viscous rate", "[flows][long]") {
   const TaylorGreenResult r = run_taylor_green(TaylorGreenCase{});
   // Both 2 % bounds are issue 4's; the early prototype of docs/method.md §11.2 measured a 1.6 %
   // rate error with beta = 0.05 at this resolution. Measured here: rate error 1.29 %, KE(t_e) error 1.02 % at

@@ -10,6 +10,8 @@
 // The three long physics runs (about 15, 20 and 30 s of CPU in Release) are tagged [long]: the
 // sanitizer build leaves them out (tests/CMakeLists.txt), where they would take about an hour;
 // the IB code paths they use are all covered by the short cases.
+// One file of about 730 lines: the cases share the marker clouds, the brute-force formulas and
+// the fixed-body stream set-up defined at its top.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,6 +37,7 @@
 #include "engine/parallel.hpp"
 #include "engine/particle_store.hpp"
 #include "kernels/immersed_boundary.hpp"
+#include "support/stopwatch.hpp"
 
 namespace {
 
@@ -42,16 +45,6 @@ using namespace ibsph;
 using kernels::LoopKind;
 using Field = aligned_vector<double>;
 namespace fs = std::filesystem;
-
-class Stopwatch {
- public:
-  [[nodiscard]] double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 // max_i |a_i - b_i| / max_i |b_i| over the first n entries.
 double rel_diff(std::span<const double> a, std::span<const double> b, std::size_t n) {

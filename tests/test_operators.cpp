@@ -6,6 +6,9 @@
 //   * convergence for sin(2 pi x / L) cos(2 pi y / L) at three resolutions;
 //   * SIMD and scalar loops agree on a 1e5-particle cloud, for every pass;
 //   * the singular / ill-conditioned fallbacks give flags and finite values.
+// One file of about 860 lines: every case runs on the same jittered, walled and periodic clouds
+// and the same brute-force evaluation of eqs. 4-10 defined at its top, which split files would
+// each have to include and keep in step.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
