@@ -1,4 +1,4 @@
-// Google Benchmark of the SPH operator passes (issue 3): each pass alone on a jittered lattice of
+// Google Benchmark of the SPH operator passes: each pass alone on a jittered lattice of
 // 1.2e5 particles (346 x 346, +-0.25 dx, volumes +-10 %, periodic in x, walls in y, h = 2.6 dx):
 // renormalisation B, Bh (eqs. 5, 7), gradient / vector gradient / divergence / G (eq. 4, eq. 9,
 // docs/method.md §5.2), Laplacian / vector Laplacian / eq. 10 (eq. 6), and the stage-6 trio (vector

@@ -1,4 +1,4 @@
-// Whole-step benchmark (issues 4 and 8): one predictor-corrector step (both stages, Morton sort,
+// Whole-step benchmark: one predictor-corrector step (both stages, Morton sort,
 // neighbour search, Fickian shifting as in the scenarios) of a closed box of fluid with one wall
 // layer, in particle-steps per second, from 3e4 to 2e6 particles, on 1 and 2 threads. Each pair
 // pass of the pipeline is also timed alone, in pairs per second and as a flop rate against the
@@ -121,7 +121,7 @@ void BM_whole_step(benchmark::State& state) {
   state.counters["particles"] = n;
   state.counters["pairs_per_particle"] = double(sim->search().pairs()) / n;
   state.counters["entries_per_particle"] = double(sim->search().entries()) / n;  // with the block padding
-  // Cost per particle-step (the size sweep's flatness measure, issue 8 item 2).
+  // Cost per particle-step (the size sweep's flatness measure).
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(double(state.iterations()) * steps_per_iteration * n * 1e-9,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

@@ -1,4 +1,4 @@
-// Coarse versions of the paper's two benchmarks as regression tests (issue 5, item 4): the real
+// Coarse versions of the paper's two benchmarks as regression tests: the real
 // scenario binaries at dx0 = 2.5e-4 m, checked against the published reference curves by the
 // analysis scripts' --check. The bounds come from the runs in docs/validation.md §1.4, §2.3, §4 (each test says
 // which figures); they guard the physics of the direct boundary treatment, the

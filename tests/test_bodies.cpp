@@ -60,7 +60,7 @@ TEST_CASE("a body at rest in fluid at rest, without gravity, stays at rest", "[b
   const double speed = norm(body.state.velocity);
   std::printf("body at rest, 500 steps: |v| = %.3e m/s, |omega| = %.3e rad/s, max fluid |V| = %.3e m/s\n", speed,
               std::abs(body.state.angular_velocity), sim.monitor().max_speed);
-  REQUIRE(speed < 1e-12);  // issue 5, item 5
+  REQUIRE(speed < 1e-12);  // round-off: the state is an exact rest state of the discrete equations
   REQUIRE(std::abs(body.state.angular_velocity) * radius < 1e-12);
   REQUIRE(sim.monitor().max_speed < 1e-12);
 }

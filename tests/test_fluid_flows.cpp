@@ -1,4 +1,4 @@
-// Physics regression tests of the fluid solver with walls (issue 4; docs/method.md §6, §7,
+// Physics regression tests of the fluid solver with walls (docs/method.md §6, §7,
 // §10, §11, §13), all tagged [flows]:
 //   * plane Poiseuille start-up (body force between fixed walls) against the transient series
 //     solution of Morris, Fox & Zhu (1997), at N = 25 and N = 50 spacings across the gap;
@@ -44,7 +44,7 @@ constexpr double pi = std::numbers::pi;
 
 // Mass is a per-particle constant and no particle is created or destroyed, so the total can only
 // change by summation order (the sort permutes the particles every step): relative 1e-14 is
-// round-off for the few thousand equal masses summed here (issue 4's bound).
+// round-off for the few thousand equal masses summed here.
 constexpr double mass_tolerance = 1e-14;
 
 bool is_fluid(const Simulation& sim, int32_t i) {
@@ -234,11 +234,11 @@ ChannelRun run_couette(int n_across) {
 }
 
 // The channel bounds shared by Poiseuille and Couette.
-// * 2 % of the peak speed at N = 25: issue 4's bound. Measured (this solver, Release): max error
+// * 2 % of the peak speed at N = 25, the specification's bound. Measured (this solver, Release): max error
 //   over the four times 6.8e-4 (Poiseuille) and 1.3e-3 (Couette) at N = 25, 1.7e-4 and 3.4e-4 at
 //   N = 50, 4.4e-5 and 8.5e-5 at N = 100 ([.flows-fine]): second order (observed 1.96-1.98), in
 //   line with an early prototype of the scheme (below 0.1 % at N = 20).
-// * the error must fall when the resolution doubles (issue 4): compared on the maximum over all
+// * the error must fall when the resolution doubles: compared on the maximum over all
 //   output times, which the early start-up (largest gradients, t <= 0.11 s) dominates; at steady
 //   state both errors are below 1e-6 and say nothing about the discretisation.
 // * |v| / scale: the flow is parallel and every lattice row is uniform in x, so v is numerical
@@ -450,7 +450,7 @@ TEST_CASE("flows: Couette start-up matches the series solution, converging with 
 
 TEST_CASE("flows: Taylor-Green vortex kinetic energy decays at the viscous rate", "[flows][long]") {
   const TaylorGreenResult r = run_taylor_green(TaylorGreenCase{});
-  // Both 2 % bounds are issue 4's; the early prototype of docs/method.md §11.2 measured a 1.6 %
+  // Both 2 % bounds are the specification's; the early prototype of docs/method.md §11.2 measured a 1.6 %
   // rate error with beta = 0.05 at this resolution. Measured here: rate error 1.29 %, KE(t_e) error 1.02 % at
   // 50 x 50; 0.28 % and 0.16 % at 100 x 100 ([.flows-fine]), so the error is discretisation
   // (about second order), and the margin at 50 x 50 is only 1.5x.
@@ -521,7 +521,7 @@ TEST_CASE("flows: fluid at rest in a closed box with a background pressure stays
       n, n, p.p0, static_cast<long long>(sim.steps()), sim.time(), max_speed, sim.monitor().max_speed, max_dp,
       max_wall_dp, max_drho, max_mass_change, clock.seconds());
   std::fflush(stdout);
-  // 1e-10 m/s: issue 4's bound. A uniform pressure and zero velocity are an exact steady state of
+  // 1e-10 m/s, the specification's bound. A uniform pressure and zero velocity are an exact steady state of
   // the discrete equations (the renormalised operators are exact on constants), so only round-off
   // of the pressure P0 ~ 1e2 Pa can move the fluid: measured 1.2e-15 m/s after 1000 steps (wall
   // pressures within 4e-14 Pa of P0, fluid pressure and density exactly unchanged).

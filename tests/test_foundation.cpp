@@ -1,4 +1,4 @@
-// Foundation tests (issue 2): particle store registry and Morton sort, neighbour search against
+// Foundation tests: particle store registry and Morton sort, neighbour search against
 // brute force, Wendland kernel identities.
 #include <algorithm>
 #include <atomic>

@@ -1,4 +1,4 @@
-// Tests of the SPH operator passes (issue 3): renormalisation tensors B, Bh (paper eqs. 5, 7),
+// Tests of the SPH operator passes: renormalisation tensors B, Bh (paper eqs. 5, 7),
 // first derivatives (eq. 4, eq. 9, G of docs/method.md §5.2) and second derivatives (eqs. 6, 10):
 //   * exactness: linear fields (gradient, divergence, G) and quadratic fields (Laplacians) to
 //     1e-9 relative on jittered lattices with random volumes, at interior points, next to a wall

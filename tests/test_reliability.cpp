@@ -1,4 +1,4 @@
-// Reliability of the scenario binaries (issue "Reliability"): bad input is refused with exit code 2
+// Reliability of the scenario binaries: bad input is refused with exit code 2
 // before anything is written; a forced blow-up exits 3 and leaves a loadable last good snapshot; a
 // run stopped by SIGINT, SIGTERM or SIGKILL and resumed from its checkpoint ends with the bytes of
 // an uninterrupted run; and the bytes do not depend on the thread count. The binaries are run as
