@@ -401,3 +401,31 @@ TEST_CASE("case files: docs/case-format.md holds the key reference of this engin
   REQUIRE(!keys.empty());
   CHECK(doc.find(keys) != std::string::npos);
 }
+
+TEST_CASE("case files: the README's own case checks, and its bad variant gives the README's message", "[case][scenario]") {
+  // The README walks a newcomer through a case file; the file it shows must be valid, and the
+  // error it quotes must be what the engine says.
+  const std::string readme = read_bytes(source_dir + "/README.md");
+  const auto section = readme.find("## Write your own case");
+  REQUIRE(section != std::string::npos);
+  const auto begin = readme.find("```jsonc\n", section);
+  const auto end = readme.find("```\n", begin + 9);
+  REQUIRE(begin != std::string::npos);
+  REQUIRE(end != std::string::npos);
+  const std::string text = readme.substr(begin + 9, end - begin - 9);
+  TempDir dir;
+  const fs::path file = write_case(dir, "settling.json", text);
+  const Outcome ok = run(runner, {"check", file.string()}, dir);
+  INFO(ok.stderr_text);
+  CHECK(ok.exit_code == 0);
+  json c = load_case_file(file);
+  set_path(c, "bodies[0].position_m[1]", 0.079);
+  const fs::path bad = write_case(dir, "bad.json", c.dump(2));
+  const Outcome refused = run(runner, {"run", bad.string(), "--out", (dir / "out").string()}, dir);
+  const auto quote = readme.find("error: bodies[0].position_m[1] = 0.079");
+  REQUIRE(quote != std::string::npos);
+  const std::string quoted_message = readme.substr(quote, readme.find('\n', quote) - quote);
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.stderr_text, Contains(quoted_message));
+  CHECK(!fs::exists(dir / "out"));
+}

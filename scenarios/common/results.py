@@ -1,7 +1,7 @@
 """Reading run folders and reference files, comparing, checking and plotting: shared by the scenarios'
 analysis scripts (numpy; matplotlib for the figures).
 
-A run folder (see README, "Output folder") holds run.json, bodies.npy, snapshots.npy and
+A run folder (README, "Outputs") holds run.json, bodies.npy, snapshots.npy and
 snapshots/particles_NNNNNN.npy; nothing here depends on the engine beyond that layout.
 """
 import json
@@ -59,6 +59,22 @@ class Run:
         """The periodic length along `axis`, or None."""
         return self.length(axis) if self.case["domain"][f"periodic_{axis}"] else None
 
+    @property
+    def rho0(self):
+        return self.case["fluid"]["density_kg_m3"]
+
+    @property
+    def nu(self):
+        """Kinematic viscosity [m^2/s], as the case gives it (nu, or mu / rho0)."""
+        fluid = self.case["fluid"]
+        return fluid["nu_m2_s"] if "nu_m2_s" in fluid else fluid["mu_Pa_s"] / fluid["density_kg_m3"]
+
+    @property
+    def fluid(self):
+        """fluid.npy: one row per record (t, mass, momentum_x/y, kinetic_energy, max_speed, mean/min/max
+        density)."""
+        return np.load(os.path.join(self.dir, "fluid.npy"))
+
     def radius(self, body=0):
         """Radius of a circular body, or None."""
         shape = self.case["bodies"][body]["shape"] if body < len(self.case.get("bodies", [])) else {}
@@ -81,12 +97,92 @@ class Run:
         return int(row["index"]), float(row["t"]), particles
 
     def body_states_at(self, t):
-        """{body: (x, y)} at time t, linear in time between the body records."""
+        """{body: (x, y, theta)} at time t, linear in time between the body records."""
         out = {}
         for k in np.unique(self.all_bodies["body"]):
             rows = self.all_bodies[self.all_bodies["body"] == k]
-            out[int(k)] = (float(np.interp(t, rows["t"], rows["x"])), float(np.interp(t, rows["t"], rows["y"])))
+            out[int(k)] = tuple(float(np.interp(t, rows["t"], rows[f])) for f in ("x", "y", "theta"))
         return out
+
+
+def body_outline(shape, n=256):
+    """n counter-clockwise points on a case's shape (bodies[].shape), in the body frame about its
+    centroid: circle, ellipse, rectangle with rounded corners (the inner rectangle grown by the
+    corner radius), convex polygon (its vertices, re-centred on the centroid as the engine does)."""
+    s = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    d = np.stack([np.cos(s), np.sin(s)], axis=1)
+    kind = shape["type"]
+    if kind == "circle":
+        return shape["radius_m"] * d
+    if kind == "ellipse":
+        return d * np.array(shape["semi_axes_m"])
+    if kind == "rectangle":
+        w, h = shape["size_m"]
+        rc = shape.get("corner_radius_m", 0.0)
+        return np.sign(d) * np.array([w / 2 - rc, h / 2 - rc]) + rc * d
+    if kind == "polygon":
+        v = np.array(shape["vertices_m"], dtype=float)
+        x, y = v[:, 0], v[:, 1]
+        cross = x * np.roll(y, -1) - np.roll(x, -1) * y
+        area = cross.sum() / 2
+        centroid = np.array([((x + np.roll(x, -1)) * cross).sum(), ((y + np.roll(y, -1)) * cross).sum()]) / (6 * area)
+        v = v - centroid
+        return v if area > 0 else v[::-1]
+    raise SystemExit(f"error: unknown shape type {kind!r}")
+
+
+def placed_outline(points, x, y, theta):
+    """Body-frame outline points turned by theta and moved to (x, y)."""
+    c, s = np.cos(theta), np.sin(theta)
+    return np.stack([x + c * points[:, 0] - s * points[:, 1], y + s * points[:, 0] + c * points[:, 1]], axis=1)
+
+
+def wendland_quintic(r, h):
+    """The engine's kernel (kernels/wendland.hpp), the Wendland quintic of support h without its
+    normalisation (which cancels in a Shepard average): (1 - q)^4 (1 + 4 q), q = r / h <= 1."""
+    q = np.clip(r / h, 0.0, 1.0)
+    return (1 - q) ** 4 * (1 + 4 * q)
+
+
+def sph_sample(particles, points, dx0, fields=("vx", "vy"), kinds=(0, 1, 2), period=(None, None)):
+    """Shepard (kernel-weighted) averages of `fields` of a snapshot at `points` (N x 2), over the
+    particles of `kinds` within the engine's support h = 2.6 dx0 (walls carry their prescribed
+    velocity, so points next to a wall see it). period = (Lx or None, Ly or None) for periodic
+    directions. Returns {field: array of N}."""
+    h = 2.6 * dx0
+    keep = np.isin(particles["kind"], kinds)
+    x, y = particles["x"][keep], particles["y"][keep]
+    values = {f: particles[f][keep] for f in fields}
+    out = {f: np.empty(len(points)) for f in fields}
+    for k, (px, py) in enumerate(points):
+        dx, dy = x - px, y - py
+        if period[0]:
+            dx -= period[0] * np.round(dx / period[0])
+        if period[1]:
+            dy -= period[1] * np.round(dy / period[1])
+        w = wendland_quintic(np.hypot(dx, dy), h)
+        total = w.sum()
+        for f in fields:
+            out[f][k] = (w * values[f]).sum() / total if total > 0 else np.nan
+    return out
+
+
+def analysis_parser(doc):
+    """The command line every analysis script starts from: RUN_DIR ..., --check, --no-figures."""
+    import argparse
+    parser = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("runs", nargs="+", help="output folders")
+    parser.add_argument("--check", action="store_true", help="test the bounds; exit 1 naming every violation")
+    parser.add_argument("--no-figures", action="store_true", help="write no figures")
+    return parser
+
+
+def save_figure(plt, fig, path):
+    """Writes `fig` to `path` and says so."""
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    print(f"wrote {path}")
+    return path
 
 
 def load_runs(run_dirs, body=0):
@@ -222,12 +318,12 @@ def plot_against_reference(reference, reference_label, curves, xlabel, ylabel, o
 def plot_snapshots(runs, index, colour, out, period_x=None):
     """One panel per run of a particle snapshot: fluid particles coloured by `colour` ('speed' [m/s]
     or 'p' [Pa], one colour scale for all panels), wall particles grey, body surface particles
-    dark grey, and each body's outline (a circle of run.json's radius_m about the body centre at the
+    dark grey, and each body's outline (its shape at the body's position and angle at the
     snapshot's time; with period_x [m], also its periodic images). Returns the path, or None."""
     plt = _pyplot()
     if plt is None:
         return None
-    from matplotlib.patches import Circle
+    from matplotlib.patches import Polygon
 
     shots = [r.snapshot(index) for r in runs]
 
@@ -264,13 +360,11 @@ def plot_snapshots(runs, index, colour, out, period_x=None):
                            cmap=cmap, vmin=vmin, vmax=vmax)
         ax.scatter(p["x"][wall], p["y"][wall], s=size, marker="s", linewidths=0, color="0.6")
         ax.scatter(p["x"][body], p["y"][body], s=size, marker="s", linewidths=0, color="0.35")
-        for k, (cx, cy) in run.body_states_at(t).items():
-            radius = run.radius(k)
-            if not radius:
-                continue
+        for body, (cx, cy, theta) in run.body_states_at(t).items():
+            points = placed_outline(body_outline(run.case["bodies"][body]["shape"]), cx, cy, theta)
             images = [0.0] if period_x is None else [-period_x, 0.0, period_x]
             for shift in images:
-                ax.add_patch(Circle((cx + shift, cy), radius, fill=False, color="k", lw=1.0))
+                ax.add_patch(Polygon(points + np.array([shift, 0.0]), closed=True, fill=False, color="k", lw=1.0))
         ax.set_xlim(all_x.min() - dx, all_x.max() + dx)
         ax.set_ylim(all_y.min() - dx, all_y.max() + dx)
         ax.set_aspect("equal")
