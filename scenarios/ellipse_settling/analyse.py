@@ -9,15 +9,16 @@ closed channel) the script prints, against the digitised curves of Xia et al. (2
 folder (each file's header gives its source and set-up):
   * the terminal speed, the mean fall speed over t = 0.6-0.95 s (the reference's plateau,
     1.29-1.30 cm/s), and v(t) against the reference at its times;
-  * the orientation of the major axis theta (folded to (-90, 90] degrees) at the reference's
-    last height (y = 0.36 a), and theta / pi against the reference as a function of height;
+  * the orientation of the major axis theta (folded to (-90, 90] degrees) at the end of the run
+    (case.json: at rest on the bottom; the reference ends at theta = 0 within 1.4 degrees), and
+    theta / pi against the reference as a function of height;
   * the largest lateral excursion from the centreline, max |x - x0| / a, against the
     reference's 0.516 a, and x / a against height.
 It writes ellipse_settling.png (v against t; x / a and theta / pi against the height y / a).
 
---check, with the bounds of the comparison this case is for: terminal speed within --speed-tol
-(relative, default 0.05) of the reference plateau; |theta| at y = 0.36 a (or at the end, if the
-run stops higher) below --angle-tol (default 2 degrees); the largest excursion within
+--check: terminal speed within --speed-tol
+(relative, default 0.05) of the reference plateau; |theta| at the end of the completed run
+below --angle-tol (default 2 degrees); the largest excursion within
 --excursion-tol (relative, default 0.10) of the reference's. The reference is digitised from a
 figure ("a few % of axis range", its header says), so bounds tighter than these would test the
 digitisation.
@@ -59,7 +60,6 @@ def main():
     y_ori, th_ori = reference("orientation")                  # y / a, theta / pi
     plateau_ref = -np.mean(v_ref[(t_ref >= PLATEAU[0]) & (t_ref <= PLATEAU[1])])
     excursion_ref = float(np.max(np.abs(x_lat - 2.0)))
-    y_last = float(np.min(y_ori))
     curves = []
     for run in runs:
         shape = run.case["bodies"][0]["shape"]
@@ -72,8 +72,7 @@ def main():
         terminal = float(-np.mean(v[window])) if np.any(window) else None
         excursion = float(np.max(np.abs(b["x"] - x0)) / a)
         angle = folded_degrees(b["theta"])
-        reached = y_over_a <= y_last
-        k_end = int(np.nonzero(reached)[0][0]) if np.any(reached) else len(t) - 1
+        k_end = len(t) - 1
         angle_end = float(angle[k_end])
         print(f"{run.dir}: {run.label}, minor semi-axis / dx0 = {min(shape['semi_axes_m']) / run.dx0:.3g}, "
               f"to t = {t[-1]:.3f} s, y = {y_over_a[-1]:.2f} a ({run.meta['status']})")
@@ -86,7 +85,7 @@ def main():
         dev = np.interp(t_ref[covered], t, v) - v_ref[covered]
         print(f"  v against the reference at {covered.sum()} of {len(t_ref)} times: max |run - ref| = "
               f"{np.max(np.abs(dev)):.3f} cm/s")
-        print(f"  theta at y = {y_over_a[k_end]:.2f} a (t = {t[k_end]:.3f} s): {angle_end:+.2f} degrees; "
+        print(f"  theta at the end, y = {y_over_a[k_end]:.2f} a (t = {t[k_end]:.3f} s): {angle_end:+.2f} degrees; "
               f"largest excursion {excursion:.3f} a (reference {excursion_ref:.3f} a: "
               f"{excursion / excursion_ref - 1:+.1%})")
         curves.append((run, t, v, y_over_a, b["x"] / a, angle / 180.0))
@@ -96,8 +95,10 @@ def main():
                                 f"{run.dir}: terminal speed {terminal} cm/s against {plateau_ref:.4f} "
                                 f"(bound {args.speed_tol:.0%})")
             if args.angle_tol is not None:
+                checker.require(run.meta["status"] == "completed",
+                                f"{run.dir}: the final angle needs the completed run (status {run.meta['status']})")
                 checker.require(abs(angle_end) <= args.angle_tol,
-                                f"{run.dir}: |theta| at y = {y_over_a[k_end]:.2f} a = {abs(angle_end):.2f} degrees "
+                                f"{run.dir}: final |theta| = {abs(angle_end):.2f} degrees "
                                 f"(bound {args.angle_tol:g})")
             if args.excursion_tol is not None:
                 checker.require(abs(excursion / excursion_ref - 1) <= args.excursion_tol,

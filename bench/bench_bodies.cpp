@@ -1,0 +1,53 @@
+// The cost of many bodies: a whole step of scenarios/sedimentation_box/case.json (100 bodies of
+// four shapes, 7.4e4 particles) against the same box with only its first body (the lattice fills
+// where the others were, so the particle count is within 1 %), direct and ib, in nanoseconds per
+// particle-step. What the bodies add per step is their surface passes (boundary pressure or the IB
+// markers), the rigid-body update and the contact broad and narrow phases; the ratio of the two
+// ns_per_particle_step figures is the measure (compare within one run: the machine drifts).
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+
+#include "engine/case_builder.hpp"
+#include "engine/case_reader.hpp"
+#include "engine/parallel.hpp"
+#include "engine/simulation.hpp"
+
+namespace {
+
+using namespace ibsph;
+
+std::unique_ptr<Simulation> make_sedimentation(int bodies, const std::string& method) {
+  json c = load_case_file(std::string(IBSPH_SOURCE_DIR) + "/scenarios/sedimentation_box/case.json");
+  c["bodies"].erase(c["bodies"].begin() + bodies, c["bodies"].end());
+  set_path(c, "solid.method", method);
+  auto sim = build_simulation(read_case(c, "sedimentation_box"));
+  for (int s = 0; s < 3; ++s) sim->step();  // sizes every buffer; the bodies start to move
+  return sim;
+}
+
+void BM_bodies_step(benchmark::State& state) {
+  set_threads(int(state.range(2)));
+  const std::string method = state.range(1) ? "ib" : "direct";
+  auto sim = make_sedimentation(int(state.range(0)), method);
+  constexpr int steps_per_iteration = 10;
+  for (auto _ : state)
+    for (int k = 0; k < steps_per_iteration; ++k) sim->step();
+  const double n = sim->store().size();
+  state.SetLabel(method);
+  state.counters["particles"] = n;
+  state.SetItemsProcessed(int64_t(state.iterations() * steps_per_iteration * n));
+  state.counters["ns_per_particle_step"] =
+      benchmark::Counter(double(state.iterations()) * steps_per_iteration * n * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_bodies_step)
+    ->ArgsProduct({{1, 100}, {0, 1}, {1, 2}})
+    ->ArgNames({"bodies", "ib", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
