@@ -186,34 +186,9 @@ void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<Contac
     }
   }
   if (bodies.size() < 2) return;
-  // Bodies: pairs from neighbouring cells of a uniform grid, cells at least as wide as the largest
-  // body plus the range, so that every pair within the range is in neighbouring cells; along a
-  // periodic direction the cells tile the period (and wrap).
-  double reach = 0;
-  for (const auto& b : bodies) reach = std::max(reach, 2 * b.shape->bounding_radius());
-  const double cell = reach + p.range;
-  const int64_t nx = box.lx > 0 ? int64_t(std::floor(box.lx / cell)) : 0, ny = box.ly > 0 ? int64_t(std::floor(box.ly / cell)) : 0;
-  const double wx = nx > 0 ? box.lx / double(nx) : cell, wy = ny > 0 ? box.ly / double(ny) : cell;
-  // Fewer than three cells along a period: the neighbours of a cell would repeat; test every pair.
-  const bool all_pairs = (box.lx > 0 && nx < 3) || (box.ly > 0 && ny < 3);
-  const auto key = [](int64_t i, int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
-  const auto wrap = [](int64_t i, int64_t n) { return n > 0 ? ((i % n) + n) % n : i; };
-  std::unordered_map<int64_t, std::vector<int32_t>> grid;
-  std::vector<std::pair<int64_t, int64_t>> cell_of(bodies.size());
-  for (std::size_t k = 0; k < bodies.size(); ++k) {
-    const auto i = wrap(int64_t(std::floor((bodies[k].state.position.x - p.origin.x) / wx)), nx);
-    const auto j = wrap(int64_t(std::floor((bodies[k].state.position.y - p.origin.y) / wy)), ny);
-    cell_of[k] = {i, j};
-    grid[key(i, j)].push_back(int32_t(k));
-  }
-  const auto pair = [&](std::size_t ka, std::size_t kb) {
+  for_each_near_body_pair(bodies, p.range, p.origin, box, [&](std::size_t ka, std::size_t kb, Vec2 image) {
     RigidBody& a = bodies[ka];
     RigidBody& b = bodies[kb];
-    double dx = b.state.position.x - a.state.position.x, dy = b.state.position.y - a.state.position.y;
-    const double cx = dx, cy = dy;
-    box.minimum_image(dx, dy);
-    const Vec2 image{dx - cx, dy - cy};
-    if (std::hypot(dx, dy) > a.shape->bounding_radius() + b.shape->bounding_radius() + p.range) return;
     const double scale = scale_of(std::max(net_weight(a, p.rho0, p.gravity), net_weight(b, p.rho0, p.gravity)));
     if (scale == 0) return;
     const ContactGeometry g = body_body_contact(a, b, image);
@@ -223,10 +198,45 @@ void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<Contac
     b.contact_torque += cross(g.point_b - (b.state.position + image), f);
     a.contact_force += -1.0 * f;
     a.contact_torque += cross(g.point_a - a.state.position, -1.0 * f);
+  });
+}
+
+void for_each_near_body_pair(const std::vector<RigidBody>& bodies, double margin, Vec2 origin,
+                             const kernels::PeriodicBox& box,
+                             const std::function<void(std::size_t, std::size_t, Vec2)>& pair) {
+  if (bodies.size() < 2) return;
+  // Pairs from neighbouring cells of a uniform grid, cells at least as wide as the largest body
+  // plus the margin, so that every pair within the margin is in neighbouring cells; along a
+  // periodic direction the cells tile the period (and wrap).
+  double reach = 0;
+  for (const auto& b : bodies) reach = std::max(reach, 2 * b.shape->bounding_radius());
+  const double cell = reach + margin;
+  const int64_t nx = box.lx > 0 ? int64_t(std::floor(box.lx / cell)) : 0, ny = box.ly > 0 ? int64_t(std::floor(box.ly / cell)) : 0;
+  const double wx = nx > 0 ? box.lx / double(nx) : cell, wy = ny > 0 ? box.ly / double(ny) : cell;
+  // Fewer than three cells along a period: the neighbours of a cell would repeat; test every pair.
+  const bool all_pairs = (box.lx > 0 && nx < 3) || (box.ly > 0 && ny < 3);
+  const auto key = [](int64_t i, int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
+  const auto wrap = [](int64_t i, int64_t n) { return n > 0 ? ((i % n) + n) % n : i; };
+  std::unordered_map<int64_t, std::vector<int32_t>> grid;
+  std::vector<std::pair<int64_t, int64_t>> cell_of(bodies.size());
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const auto i = wrap(int64_t(std::floor((bodies[k].state.position.x - origin.x) / wx)), nx);
+    const auto j = wrap(int64_t(std::floor((bodies[k].state.position.y - origin.y) / wy)), ny);
+    cell_of[k] = {i, j};
+    grid[key(i, j)].push_back(int32_t(k));
+  }
+  const auto near = [&](std::size_t ka, std::size_t kb) {
+    const RigidBody& a = bodies[ka];
+    const RigidBody& b = bodies[kb];
+    double dx = b.state.position.x - a.state.position.x, dy = b.state.position.y - a.state.position.y;
+    const double cx = dx, cy = dy;
+    box.minimum_image(dx, dy);
+    if (std::hypot(dx, dy) > a.shape->bounding_radius() + b.shape->bounding_radius() + margin) return;
+    pair(ka, kb, Vec2{dx - cx, dy - cy});
   };
   for (std::size_t ka = 0; ka < bodies.size(); ++ka) {
     if (all_pairs) {
-      for (std::size_t kb = ka + 1; kb < bodies.size(); ++kb) pair(ka, kb);
+      for (std::size_t kb = ka + 1; kb < bodies.size(); ++kb) near(ka, kb);
       continue;
     }
     const auto [i, j] = cell_of[ka];
@@ -235,10 +245,26 @@ void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<Contac
         const auto it = grid.find(key(wrap(i + di, nx), wrap(j + dj, ny)));
         if (it == grid.end()) continue;
         for (const int32_t kb : it->second)
-          if (std::size_t(kb) > ka) pair(ka, std::size_t(kb));
+          if (std::size_t(kb) > ka) near(ka, std::size_t(kb));
       }
     }
   }
+}
+
+SmallestGaps smallest_gaps(const std::vector<RigidBody>& bodies, const std::vector<ContactPlane>& planes,
+                           double margin, Vec2 origin, const kernels::PeriodicBox& box) {
+  SmallestGaps out;
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    for (std::size_t w = 0; w < planes.size(); ++w) {
+      const double gap = body_plane_contact(bodies[k], planes[w]).gap;
+      if (gap < out.body_wall) out.body_wall = gap, out.wall_body = int32_t(k), out.wall_plane = int32_t(w);
+    }
+  }
+  for_each_near_body_pair(bodies, margin, origin, box, [&](std::size_t ka, std::size_t kb, Vec2 image) {
+    const double gap = body_body_contact(bodies[ka], bodies[kb], image).gap;
+    if (gap < out.body_body) out.body_body = gap, out.body_a = int32_t(ka), out.body_b = int32_t(kb);
+  });
+  return out;
 }
 
 }  // namespace ibsph

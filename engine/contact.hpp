@@ -14,6 +14,7 @@
 // O(bodies^2).
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "engine/rigid_body.hpp"
@@ -60,5 +61,24 @@ double net_weight(const RigidBody& b, double rho0, Vec2 gravity);
 // directions of `box` are taken into account for body pairs.
 void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<ContactPlane>& planes,
                         const ContactParameters& p, const kernels::PeriodicBox& box);
+
+// Calls pair(ka, kb, image) once for every pair of bodies ka < kb whose bounding circles (b
+// shifted by the periodic translation `image`) come within `margin` of each other: the broad
+// phase of the contact forces and of the overlap check, O(bodies + close pairs).
+void for_each_near_body_pair(const std::vector<RigidBody>& bodies, double margin, Vec2 origin,
+                             const kernels::PeriodicBox& box,
+                             const std::function<void(std::size_t, std::size_t, Vec2)>& pair);
+
+// The smallest gaps between the true shapes at the current state: between two bodies (among the
+// pairs whose bounding circles are within `margin`; farther pairs leave it at infinity, their
+// gaps being larger than margin) and between a body and a contact plane. Negative: an overlap.
+struct SmallestGaps {
+  double body_body = std::numeric_limits<double>::infinity();
+  int32_t body_a = -1, body_b = -1;
+  double body_wall = std::numeric_limits<double>::infinity();
+  int32_t wall_body = -1, wall_plane = -1;
+};
+SmallestGaps smallest_gaps(const std::vector<RigidBody>& bodies, const std::vector<ContactPlane>& planes,
+                           double margin, Vec2 origin, const kernels::PeriodicBox& box);
 
 }  // namespace ibsph

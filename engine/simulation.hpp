@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "engine/aligned.hpp"
+#include "engine/contact.hpp"
 #include "engine/fluid_parameters.hpp"
 #include "engine/immersed_boundary.hpp"
 #include "engine/neighbour_search.hpp"
@@ -108,6 +109,10 @@ class Simulation {
   [[nodiscard]] double min_pair_distance() const { return min_pair_distance_; }
   [[nodiscard]] int64_t steps() const { return steps_; }
   [[nodiscard]] FluidMonitor monitor() const;
+  // The smallest gaps between the bodies' true shapes, and between a body and a contact plane, at
+  // the current state (engine/contact.hpp; pairs farther apart than the contact range or 2 dx0,
+  // whichever is larger, are not measured). Every step ends by refusing a gap <= 0 (check_state).
+  [[nodiscard]] SmallestGaps body_gaps() const;
 
   // ---- checkpoints ---------------------------------------------------------------------------
   // Appends everything carried from one step to the next: the case identity (parameters, domain,
@@ -208,6 +213,7 @@ class Simulation {
   // Bodies to X^{n+1}, their particles with them, everything wrapped into periodic boxes.
   void move_bodies_and_wrap();
   void check_state() const;
+  void check_bodies_apart() const;  // BlowUpError naming two bodies (or a body and a wall) in contact
 
   // ---- shifting (shifting_step.cpp) ----
   [[nodiscard]] bool shifting_enabled(double vmax2) const;

@@ -237,6 +237,49 @@ void Simulation::check_state() const {
       << (is_fluid(kind[i]) ? "fluid" : "boundary") << ") at (" << x[i] << ", " << y[i] << ") m has v = (" << vx[i]
       << ", " << vy[i] << ") m/s, rho = " << rho[i] << " kg/m^3";
   if (finite(i)) msg << " (|rho/rho0 - 1| = " << ratio(i) << " > " << bound << ")";
+  // Two shapes closer than a spacing crush the particles between them: name them as the cause.
+  if (!bodies_.empty()) {
+    const SmallestGaps g = body_gaps();
+    const double dx0 = params_.dx0;
+    if (g.body_body < dx0 && g.body_body <= g.body_wall)
+      msg << "; bodies " << g.body_a << " and " << g.body_b << " are " << g.body_body << " m ("
+          << g.body_body / dx0 << " dx0) apart";
+    else if (g.body_wall < dx0)
+      msg << "; body " << g.wall_body << " is " << g.body_wall << " m (" << g.body_wall / dx0
+          << " dx0) from wall plane " << g.wall_plane;
+  }
+  throw BlowUpError(msg.str());
+}
+
+SmallestGaps Simulation::body_gaps() const {
+  const double margin = std::max(params_.contact_range_dx0, 2.0) * params_.dx0;
+  return smallest_gaps(bodies_, contact_planes_, margin, {domain_.x_min, domain_.y_min}, search_.periodic_box());
+}
+
+void Simulation::check_bodies_apart() const {
+  // Touching or overlapping shapes: the contact force (docs/method.md §8.4) failed to keep them
+  // apart, and the fluid between them is gone; nothing after this step is physical. Reported
+  // before check_state: the density of the particles caught between them is its symptom.
+  if (bodies_.empty()) return;
+  const SmallestGaps g = body_gaps();
+  if (g.body_body > 0 && g.body_wall > 0) return;
+  std::ostringstream msg;
+  msg << "bodies in contact at step " << steps_ << ", t = " << time_ << " s: ";
+  if (g.body_body <= 0)
+    msg << "bodies " << g.body_a << " and " << g.body_b << " overlap by " << -g.body_body << " m";
+  else
+    msg << "body " << g.wall_body << " crosses wall plane " << g.wall_plane << " by " << -g.body_wall << " m";
+  msg << " (" << -std::min(g.body_body, g.body_wall) / params_.dx0 << " dx0)";
+  const int32_t first = g.body_body <= 0 ? g.body_a : g.wall_body, second = g.body_body <= 0 ? g.body_b : -1;
+  const auto prescribed = [&](int32_t k) { return k >= 0 && bodies_[std::size_t(k)].prescribed(); };
+  if (prescribed(first) && (second < 0 || prescribed(second))) {
+    msg << (second < 0 ? ": its motion is prescribed" : ": their motions are prescribed")
+        << ", and the contact force does not act on a prescribed motion";
+  } else {
+    msg << "; the contact force (contact.range_dx0 = " << params_.contact_range_dx0
+        << ", contact.force_net_weights = " << params_.contact_force_net_weights
+        << ", contact.force_N_m = " << params_.contact_force_N_m << ") did not keep them apart";
+  }
   throw BlowUpError(msg.str());
 }
 
@@ -257,6 +300,7 @@ void Simulation::step() {
   move_bodies_and_wrap();
   time_ += dt_;
   ++steps_;
+  check_bodies_apart();  // first: two shapes meeting is the cause of what check_state would find
   check_state();
 }
 

@@ -1,0 +1,207 @@
+// Contact in runs, both solid methods: the gaps between bodies and walls checked after every step
+// (Simulation::body_gaps), a run refused at the step where two shapes meet, two disks sent at
+// each other stopping short of contact and separating, and an ellipse landing tilted on the floor
+// coming to rest lying flat.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "engine/case_builder.hpp"
+#include "engine/case_checks.hpp"
+#include "engine/case_reader.hpp"
+
+using namespace ibsph;
+
+namespace {
+
+std::unique_ptr<Simulation> build(const std::string& text, const std::string& method) {
+  json c = parse_case_text(text, "contact test");
+  set_path(c, "solid.method", method);
+  const CaseDescription d = read_case(c, "contact_test");
+  check_case(d);
+  return build_simulation(d);
+}
+
+// The smallest body-body and body-wall gaps seen after any step, in dx0.
+struct GapWatch {
+  double body_body = std::numeric_limits<double>::infinity(), body_wall = std::numeric_limits<double>::infinity();
+  void after_step(const Simulation& sim) {
+    const SmallestGaps g = sim.body_gaps();
+    body_body = std::min(body_body, g.body_body / sim.parameters().dx0);
+    body_wall = std::min(body_wall, g.body_wall / sim.parameters().dx0);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("contact runs: a run stops at the step where two bodies, or a body and a wall, meet", "[contact][long]") {
+  // Prescribed motions ignore the contact force, so these bodies are driven into each other and
+  // into the wall; the step that makes them meet must throw, naming them. With the direct method
+  // the surface particles of the two shapes come within 1e-3 dx0 of each other a step before, and
+  // their density (eq. 13) leaves the bound: that step throws, naming the bodies as the cause.
+  const std::string two_disks = R"({
+    "fluid": {"density_kg_m3": 1000, "nu_m2_s": 1e-6, "sound_speed_m_s": 1},
+    "domain": {"x_m": [0, 0.01], "y_m": [0, 0.005]},
+    "walls": [{"type": "box"}],
+    "bodies": [
+      {"shape": {"type": "circle", "radius_m": 0.001}, "density_kg_m3": 1500, "position_m": [0.0035, 0.0025],
+       "velocity_m_s": [0.02, 0], "motion": "fixed"},
+      {"shape": {"type": "ellipse", "semi_axes_m": [0.0012, 0.0008]}, "density_kg_m3": 1500,
+       "position_m": [0.0065, 0.0025], "angle_rad": 0.4, "velocity_m_s": [-0.02, 0], "motion": "fixed"}],
+    "numerics": {"dx0_m": 2e-4},
+    "t_end_s": 0.1
+  })";
+  const std::string into_wall = R"({
+    "fluid": {"density_kg_m3": 1000, "nu_m2_s": 1e-6, "sound_speed_m_s": 1},
+    "domain": {"x_m": [0, 0.01], "y_m": [0, 0.005]},
+    "walls": [{"type": "box"}],
+    "bodies": [{"shape": {"type": "rectangle", "size_m": [0.0025, 0.0016]}, "density_kg_m3": 1500,
+                "position_m": [0.005, 0.0025], "angle_rad": 0.3, "velocity_m_s": [0, -0.02], "motion": "fixed"}],
+    "numerics": {"dx0_m": 2e-4},
+    "t_end_s": 0.05
+  })";
+  for (const std::string method : {"direct", "ib"}) {
+    INFO(method);
+    {
+      auto sim = build(two_disks, method);
+      // They meet when the ellipse has closed the distance along x between the two shapes (by
+      // bisection on the shapes' true gap), at 0.04 m/s.
+      RigidBody a = sim->bodies()[0], b = sim->bodies()[1];
+      const Vec2 b_start = b.state.position;
+      double lo = 0, hi = 0.003;
+      for (int k = 0; k < 60; ++k) {
+        const double s = 0.5 * (lo + hi);
+        b.state.position = b_start - Vec2{s, 0};
+        (body_body_contact(a, b).gap > 0 ? lo : hi) = s;
+      }
+      const double t_meet = lo / 0.04;
+      double last_gap = std::numeric_limits<double>::infinity();
+      try {
+        while (sim->time() < 0.1) {
+          sim->step();
+          last_gap = sim->body_gaps().body_body;
+        }
+        FAIL("the bodies met without an error");
+      } catch (const BlowUpError& e) {
+        std::printf("[contact runs] %s, disks driven together: %s\n", method.c_str(), e.what());
+        CHECK_THAT(e.what(), Catch::Contains("bodies 0 and 1"));
+        CHECK(last_gap > 0);  // every step before the one that threw had them apart
+        if (method == "ib") {
+          CHECK_THAT(e.what(), Catch::Contains("overlap"));
+          CHECK(sim->time() >= t_meet);  // the step that threw is the one that crossed t_meet
+        } else {
+          CHECK(sim->time() >= t_meet - sim->last_dt());  // or the one before it
+        }
+        CHECK(sim->time() - sim->last_dt() < t_meet);
+      }
+    }
+    {
+      auto sim = build(into_wall, method);
+      try {
+        sim->run_until(0.15);  // the lowest corner 1.37 mm above the floor, at 0.02 m/s
+        FAIL("the body crossed the wall without an error");
+      } catch (const BlowUpError& e) {
+        std::printf("[contact runs] %s, rectangle driven into the floor: %s\n", method.c_str(), e.what());
+        CHECK_THAT(e.what(), Catch::Contains("body 0") && Catch::Contains("wall plane 0"));
+      }
+    }
+  }
+}
+
+TEST_CASE("contact runs: two disks sent head-on stop short of contact and separate", "[contact][long]") {
+  // Two free disks (radius 1 mm = 5 dx0, rho_p = 2 rho_f, no gravity) at 0.02 m/s each towards
+  // the other, in water (Re = 40 on the diameter), 2 mm of fluid between them. The contact force
+  // (force_N_m = 0.05 N/m over 2 dx0 = 0.5 mm stores 0.05 x 0.5e-3 / 3 = 8e-6 J/m, six times the
+  // pair's kinetic energy 1.3e-6 J/m) turns them back before they touch.
+  const std::string text = R"({
+    "fluid": {"density_kg_m3": 1000, "nu_m2_s": 1e-6, "sound_speed_m_s": 1},
+    "domain": {"x_m": [0, 0.012], "y_m": [0, 0.006]},
+    "walls": [{"type": "box"}],
+    "bodies": [
+      {"shape": {"type": "circle", "radius_m": 0.001}, "density_kg_m3": 2000, "position_m": [0.004, 0.003],
+       "velocity_m_s": [0.02, 0]},
+      {"shape": {"type": "circle", "radius_m": 0.001}, "density_kg_m3": 2000, "position_m": [0.008, 0.003],
+       "velocity_m_s": [-0.02, 0]}],
+    "contact": {"force_N_m": 0.05},
+    "numerics": {"dx0_m": 2e-4},
+    "t_end_s": 0.2
+  })";
+  for (const std::string method : {"direct", "ib"}) {
+    INFO(method);
+    auto sim = build(text, method);
+    GapWatch watch;
+    double closest = std::numeric_limits<double>::infinity(), closest_time = 0, max_apart_speed = 0;
+    const double dx0 = sim->parameters().dx0;
+    while (sim->time() < 0.2) {
+      sim->step();
+      watch.after_step(*sim);
+      const auto& b = sim->bodies();
+      const double gap = b[1].state.position.x - b[0].state.position.x - 0.002;
+      if (gap < closest) closest = gap, closest_time = sim->time();
+      max_apart_speed = std::max(max_apart_speed, b[1].state.velocity.x - b[0].state.velocity.x);
+    }
+    const auto& b = sim->bodies();
+    const double final_gap = b[1].state.position.x - b[0].state.position.x - 0.002;
+    std::printf("[contact runs] %s, disks head-on: closest %.3f dx0 at t = %.4f s, smallest gap over the run "
+                "%.3f dx0 (walls %.2f dx0), fastest separation %.2e m/s, gap at t = %.2f s %.3f dx0; lateral "
+                "drift %.1e m\n",
+                method.c_str(), closest / dx0, closest_time, watch.body_body, watch.body_wall,
+                max_apart_speed, sim->time(), final_gap / dx0,
+                std::max(std::abs(b[0].state.position.y - 0.003), std::abs(b[1].state.position.y - 0.003)));
+    CHECK(watch.body_body > 0);  // never touched (and the engine would have thrown)
+    CHECK(watch.body_wall > 0);
+    CHECK(closest > 0);
+    CHECK(max_apart_speed > 0);                 // turned back: moving apart at some time
+    CHECK(final_gap > closest + 0.25 * dx0);    // and apart at the end by more than a quarter spacing
+    CHECK(closest_time < sim->time() - 0.01);   // the closest approach was not the last moment
+  }
+}
+
+TEST_CASE("contact runs: an ellipse landing tilted on the floor comes to rest lying flat", "[contact][long]") {
+  // An ellipse of aspect 2 (semi-axes 2 and 1 mm, 4 dx0 on the minor one), rho_p = 2 rho_f,
+  // released at rest tilted by 40 degrees with its lowest point 1.2 mm above the floor, in a
+  // fluid ten times as viscous as water. Lying flat (the major axis along the floor) is its only
+  // stable rest state: on its tip the weight's torque about the contact point turns it over.
+  const std::string text = R"({
+    "fluid": {"density_kg_m3": 1000, "nu_m2_s": 1e-5, "sound_speed_m_s": 1},
+    "domain": {"x_m": [0, 0.012], "y_m": [0, 0.008]},
+    "walls": [{"type": "box"}],
+    "gravity_m_s2": [0, -9.81],
+    "bodies": [{"shape": {"type": "ellipse", "semi_axes_m": [0.002, 0.001]}, "density_kg_m3": 2000,
+                "position_m": [0.006, 0.0027], "angle_rad": 0.6981317}],
+    "numerics": {"dx0_m": 2.5e-4},
+    "t_end_s": 1.0
+  })";
+  for (const std::string method : {"direct", "ib"}) {
+    INFO(method);
+    auto sim = build(text, method);
+    GapWatch watch;
+    double peak_speed = 0;
+    const auto speed = [&] {
+      const auto& b = sim->bodies()[0];
+      return norm(b.state.velocity) + std::abs(b.state.angular_velocity) * 0.002;
+    };
+    while (sim->time() < 1.0) {
+      sim->step();
+      watch.after_step(*sim);
+      peak_speed = std::max(peak_speed, speed());
+    }
+    const auto& b = sim->bodies()[0];
+    // The angle of the major axis from the floor, folded into [0, 90] degrees.
+    const double turned = std::remainder(b.state.angle, std::numbers::pi);
+    const double tilt_deg = std::abs(turned) * 180 / std::numbers::pi;
+    std::printf("[contact runs] %s, ellipse on the floor at t = %.2f s: tilt %.2e degrees, centre %.3f mm above "
+                "the floor (lying flat: 1.000 mm + gap), gap to the floor %.3f dx0 (smallest over the run "
+                "%.3f dx0), speed %.2e of its peak %.3e m/s\n",
+                method.c_str(), sim->time(), tilt_deg, b.state.position.y * 1e3, sim->body_gaps().body_wall /
+                sim->parameters().dx0, watch.body_wall, speed() / peak_speed, peak_speed);
+    CHECK(watch.body_wall > 0);
+    CHECK(tilt_deg < 2);                   // lying flat: the bound of the settling-ellipse benchmark
+    CHECK(speed() < 0.01 * peak_speed);    // at rest
+  }
+}
