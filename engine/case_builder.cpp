@@ -63,7 +63,12 @@ int add_box_walls(Simulation& sim, const DomainSpec& domain, const WallSpec& box
       wall = sim.add_wall({s.velocity});
       walls.emplace_back(s.velocity, wall);
     }
+    const int32_t first = sim.store().size();
     sim.add_wall_segment(wall, s.from, s.to, s.normal);
+    if (!d.periodic_x && !d.periodic_y && s.normal.x == 0) {  // the bottom and top sides hold the corners
+      sim.mark_wall_corner(first);
+      sim.mark_wall_corner(sim.store().size() - 1);
+    }
   }
   for (const auto& s : sides) sim.add_contact_plane({s.plane_point, s.normal});
   return int(walls.size());

@@ -45,6 +45,9 @@ const std::vector<Parameter<FluidParameters>>& fluid_parameter_table() {
       parameter<P, &P::hold_fluid_volume>("numerics.hold_fluid_volume", "", finite,
                                           "hold the fluid's total volume (sum of m/rho) at its initial value, as a "
                                           "closed or periodic domain does; off: the mean density may drift"),
+      parameter<P, &P::corner_viscous_term>("numerics.corner_viscous_term", "", finite,
+                                            "keep the viscous term of eq. 13 at a box's four corner particles; false "
+                                            "drops it there (docs/method.md 7.7: it can run away at a corner)"),
       parameter<P, &P::max_density_ratio>("numerics.max_density_ratio", "", positive,
                                           "blow-up guard: the run stops when |rho/rho0 - 1| exceeds this"),
       parameter<P, &P::dt_factor>("numerics.debug_dt_factor", "", positive,

@@ -56,6 +56,9 @@ struct FluidParameters {
   // domain holds its area: removes the drift of the mean density that the bias of the discrete
   // divergence integrates up in long runs (docs/method.md §5).
   bool hold_fluid_volume = true;
+  // Keep eq. 13's viscous term at a box's corner particles (docs/method.md §7.7): false drops it
+  // there, where a fluid particle pressed into the corner can make it run away.
+  bool corner_viscous_term = true;
   double max_density_ratio = 0.5;  // blow-up guard: |rho / rho0 - 1| above this stops the run
   double dt_factor = 1;    // debug: multiplies the eq. 29 time step (> 1 lets a test force a blow-up)
   kernels::RenormalisationParams renormalisation{};

@@ -31,6 +31,7 @@ Simulation::Simulation(const FluidParameters& params, const SearchDomain& domain
   ref_ny_ = store_.add_real("body_frame_ny");
   built_x_ = store_.add_real("neighbour_build_x");
   built_y_ = store_.add_real("neighbour_build_y");
+  wall_corner_ = store_.add_byte("wall_corner");
   const auto scratch = [&](const char* name, double fill = 0.0) {
     return store_.add_real(name, FieldRole::scratch, fill);
   };
@@ -116,6 +117,13 @@ void Simulation::add_wall_segment(int32_t wall, Vec2 a, Vec2 b, Vec2 normal) {
     const double s = double(k) / double(intervals);
     add_wall_particle(wall, {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y)}, normal);
   }
+}
+
+void Simulation::mark_wall_corner(int32_t i) {
+  if (steps_ > 0 || i < 0 || i >= store_.size() || store_[core_.kind][std::size_t(i)] != static_cast<uint8_t>(ParticleKind::wall))
+    throw std::invalid_argument("mark_wall_corner: particle " + std::to_string(i) +
+                                " is not a wall particle of a simulation that has not started");
+  store_[wall_corner_][std::size_t(i)] = 1;
 }
 
 int32_t Simulation::add_body(std::shared_ptr<const BodyShape> shape, double density, const BodyState& initial,

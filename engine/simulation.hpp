@@ -82,6 +82,8 @@ class Simulation {
   // A straight wall from a to b (inclusive) with particles every dx0 and the given normal
   // (pointing into the fluid).
   void add_wall_segment(int32_t wall, Vec2 a, Vec2 b, Vec2 outward_normal);
+  // Marks wall particle i as a corner of the box (FluidParameters::corner_viscous_term).
+  void mark_wall_corner(int32_t i);
 
   // A rigid body. Direct method: one layer of body particles on its surface at spacing about dx0
   // (§7, §13). Immersed boundary: markers at ib_marker_spacing_dx0, retracted by
@@ -236,6 +238,7 @@ class Simulation {
   std::vector<ContactPlane> contact_planes_;
   FieldId<double> ref_x_, ref_y_, ref_nx_, ref_ny_;  // body particles: body-frame position and normal
   FieldId<double> built_x_, built_y_;                // positions at the last neighbour-list build
+  FieldId<uint8_t> wall_corner_;                     // 1 at a box's corner particles
 
   // Scratch fields (recomputed inside a step).
   FieldId<double> volume_, bxx_, bxy_, byy_, bhxx_, bhxy_, bhyy_;

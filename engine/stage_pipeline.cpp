@@ -257,7 +257,9 @@ void Simulation::pass_boundary_pressure() {
       params_.mu / params_.rho0,
       params_.body_force.x,
       params_.body_force.y,
-      params_.p0};
+      params_.p0,
+      store_[wall_corner_],
+      params_.corner_viscous_term};
   auto p = store_[core_.p];
   for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) { kernels::boundary_pressure(ctx, in, p, r); });
   // Boundary density from the EOS (eq. 3).

@@ -42,7 +42,9 @@ void boundary_pressure(const PairContext& ctx, const BoundaryPressureIn& in, std
         continue;
       }
       // Across a fluid-free gap there are only facing neighbours: no viscous term to average.
-      const double visc_n = shepard > 0 ? in.nu * (lap_x * nx + lap_y * ny) / shepard : 0.0;
+      // At a corner without it (corner_viscous_term false) the balance is the pressure's alone.
+      const bool viscous = shepard > 0 && (in.corner_viscous_term || in.corner.empty() || in.corner[i] == 0);
+      const double visc_n = viscous ? in.nu * (lap_x * nx + lap_y * ny) / shepard : 0.0;
       const double rhs = -(in.acceleration.x[i] * nx + in.acceleration.y[i] * ny) + visc_n +
                          in.body_force_x * nx + in.body_force_y * ny;
       p[i] = (num - rhs) / den;

@@ -35,6 +35,9 @@ struct BoundaryPressureIn {
   double nu = 0;                  // kinematic viscosity [m^2/s]
   double body_force_x = 0, body_force_y = 0;  // [m/s^2]
   double p0 = 0;                  // background pressure [Pa]
+  // 1 at a box's corner particles (may be empty: none), and whether they keep the viscous term.
+  std::span<const uint8_t> corner;
+  bool corner_viscous_term = true;
   // Boundary neighbours with n_i . n_j below this face i: surfaces within 60 degrees of opposite
   // (a body's underside over a wall: -1; a box corner's two walls: 0; i's own surface: near +1),
   // except the particles of i's own body: a convex body does not face itself, but the two sides
