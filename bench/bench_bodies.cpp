@@ -1,9 +1,11 @@
 // The cost of many bodies: a whole step of scenarios/sedimentation_box/case.json (100 bodies of
-// four shapes, 7.4e4 particles) against the same box with only its first body (the lattice fills
+// four shapes, 2.3e4 particles) against the same box with only its first body (the lattice fills
 // where the others were, so the particle count is within 1 %), direct and ib, in nanoseconds per
 // particle-step. What the bodies add per step is their surface passes (boundary pressure or the IB
 // markers), the rigid-body update and the contact broad and narrow phases; the ratio of the two
 // ns_per_particle_step figures is the measure (compare within one run: the machine drifts).
+// BM_bodies_pass times each pass of the stage pipeline alone, in ns per particle, to show where
+// the difference goes.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -46,6 +48,27 @@ BENCHMARK(BM_bodies_step)
     ->ArgsProduct({{1, 100}, {0, 1}, {1, 2}})
     ->ArgNames({"bodies", "ib", "threads"})
     ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_bodies_pass(benchmark::State& state) {
+  set_threads(int(state.range(3)));
+  const std::string method = state.range(2) ? "ib" : "direct";
+  auto sim = make_sedimentation(int(state.range(1)), method);
+  sim->prepare_step();
+  const auto passes = Simulation::pipeline_passes();
+  const auto name = passes[std::size_t(state.range(0))];
+  for (const auto pass : passes) sim->run_pass(pass);  // every input of every pass is computed
+  for (auto _ : state) sim->run_pass(name);
+  const double n = sim->store().size();
+  state.SetLabel(method + " " + std::string(name));
+  state.counters["ns_per_particle"] = benchmark::Counter(double(state.iterations()) * n * 1e-9,
+                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_bodies_pass)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, int64_t(Simulation::pipeline_passes().size()) - 1, 1), {1, 100},
+                   {0, 1}, {2}})
+    ->ArgNames({"pass", "bodies", "ib", "threads"})
+    ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
 }  // namespace
