@@ -56,6 +56,29 @@ void ParticleStore::resize(int32_t n) {
   padded_ = padded;
 }
 
+int32_t ParticleStore::remove_unkept(std::span<const uint8_t> keep) {
+  if (static_cast<int32_t>(keep.size()) != size_) {
+    throw std::invalid_argument("ParticleStore::remove_unkept: mask has " + std::to_string(keep.size()) +
+                                " entries for " + std::to_string(size_) + " particles");
+  }
+  int32_t kept = 0;
+  for (int32_t i = 0; i < size_; ++i) kept += keep[std::size_t(i)] != 0;
+  if (kept == size_) return size_;
+  auto compact = [&](auto& columns) {
+    for (auto& c : columns) {
+      int32_t to = 0;
+      for (int32_t i = 0; i < size_; ++i) {
+        if (keep[std::size_t(i)] != 0) c.data[std::size_t(to++)] = c.data[std::size_t(i)];
+      }
+    }
+  };
+  compact(reals_);
+  compact(ints_);
+  compact(bytes_);
+  resize(kept);  // the freed tail becomes padding with the fields' fills
+  return kept;
+}
+
 template <class T>
 void ParticleStore::permute_columns(std::vector<Column<T>>& columns, aligned_vector<T>& spare,
                                     std::span<const int32_t> old_index, int32_t n) {

@@ -45,6 +45,11 @@ class ParticleStore {
   [[nodiscard]] int32_t size() const { return size_; }
   [[nodiscard]] int32_t padded_size() const { return padded_; }
   void resize(int32_t n);
+  // Removes every particle whose keep[i] is 0 and closes the gaps, keeping the survivors in
+  // their order (a Morton order stays one), for every field, state and scratch; keep must have
+  // size() entries. Returns the new size. Serial and in index order: the same result on any
+  // thread count. Indices change, so neighbour lists built before are void.
+  int32_t remove_unkept(std::span<const uint8_t> keep);
 
   std::span<double> operator[](FieldId<double> f) { return {reals_[f.index].data.data(), std::size_t(padded_)}; }
   std::span<int32_t> operator[](FieldId<int32_t> f) { return {ints_[f.index].data.data(), std::size_t(padded_)}; }

@@ -165,6 +165,89 @@ TEST_CASE("particle store: every registered field follows its particle through a
   REQUIRE_THROWS_WITH(c.store.permute(std::vector<int32_t>(5)), Catch::Contains("5 entries for 1003"));
 }
 
+TEST_CASE("particle store: removing and appending keeps every field with its particle, and the lists exact",
+          "[foundation][neighbours]") {
+  // The open boundaries' operations (particles leave through an outflow and enter from an inflow):
+  // rounds of random removals and appends, shrinking the cloud below and growing it above its
+  // first size, each followed by a Morton sort and a build checked against brute force.
+  const auto periodic = GENERATE(std::make_pair(false, false), std::make_pair(true, true));
+  Cloud c;
+  const auto tracer = c.store.add_real("extra_tracer");
+  const auto tag = c.store.add_int("extra_tag");
+  const auto flag = c.store.add_byte("extra_flag");
+  const auto scratch = c.store.add_real("scratch_value", FieldRole::scratch, -7.0);
+  const int32_t n0 = 4000;
+  fill_cloud(c, n0, 1.0, 1.0, Layout::random, 11);
+  // Every field a function of the particle's permanent id.
+  auto stamp = [&](int32_t i) {
+    const int32_t id = c.store[c.f.id][i];
+    c.store[tracer][i] = 3.0 * id + 0.5;
+    c.store[tag][i] = 11 * id;
+    c.store[flag][i] = uint8_t(id % 251);
+    c.store[c.f.vx][i] = std::sin(double(id));
+  };
+  for (int32_t i = 0; i < n0; ++i) stamp(i);
+  const double radius = std::sqrt(20.0 / (M_PI * n0));
+  const SearchDomain domain{0.0, 1.0, 0.0, 1.0, periodic.first, periodic.second};
+  NeighbourSearch search(domain, radius);
+  search.sort_and_build(c.store, c.f.x, c.f.y);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int32_t next_id = n0;
+  // Remove 40 %, 10 %, 60 %, 5 % of the particles; append 1000, 2500, 500, 6000.
+  const std::vector<std::pair<double, int32_t>> rounds{{0.4, 1000}, {0.1, 2500}, {0.6, 500}, {0.05, 6000}};
+  for (const auto& [fraction, appended] : rounds) {
+    const int32_t n = c.store.size();
+    std::vector<uint8_t> keep(static_cast<std::size_t>(n));
+    std::vector<int32_t> survivors;
+    for (int32_t i = 0; i < n; ++i) {
+      keep[std::size_t(i)] = u01(rng) >= fraction;
+      if (keep[std::size_t(i)]) survivors.push_back(c.store[c.f.id][i]);
+    }
+    const int32_t kept = c.store.remove_unkept(keep);
+    REQUIRE(kept == int32_t(survivors.size()));
+    REQUIRE(c.store.size() == kept);
+    // The survivors in their order, each with its own values, the padding at the fills.
+    for (int32_t k = 0; k < kept; ++k) {
+      const int32_t id = c.store[c.f.id][k];
+      REQUIRE(id == survivors[std::size_t(k)]);
+      REQUIRE(c.store[tracer][k] == 3.0 * id + 0.5);
+      REQUIRE(c.store[tag][k] == 11 * id);
+      REQUIRE(c.store[flag][k] == uint8_t(id % 251));
+      REQUIRE(c.store[c.f.vx][k] == std::sin(double(id)));
+    }
+    for (int32_t k = kept; k < c.store.padded_size(); ++k) {
+      REQUIRE(c.store[c.f.id][k] == -1);
+      REQUIRE(c.store[tracer][k] == 0.0);
+      REQUIRE(c.store[scratch][k] == -7.0);
+    }
+    c.store.resize(kept + appended);
+    for (int32_t i = kept; i < kept + appended; ++i) {
+      REQUIRE(c.store[c.f.id][i] == -1);  // a new particle starts at every field's fill
+      REQUIRE(c.store[scratch][i] == -7.0);
+      c.store[c.f.id][i] = next_id++;
+      c.store[c.f.x][i] = u01(rng);
+      c.store[c.f.y][i] = u01(rng);
+      stamp(i);
+    }
+    search.sort_and_build(c.store, c.f.x, c.f.y);
+    const int32_t m = c.store.size();
+    std::vector<int32_t> ids(c.store[c.f.id].begin(), c.store[c.f.id].begin() + m);
+    std::sort(ids.begin(), ids.end());
+    REQUIRE(std::adjacent_find(ids.begin(), ids.end()) == ids.end());  // ids unique
+    for (int32_t k = 0; k < m; ++k) {
+      const int32_t id = c.store[c.f.id][k];
+      REQUIRE(c.store[tracer][k] == 3.0 * id + 0.5);
+      REQUIRE(c.store[tag][k] == 11 * id);
+    }
+    const PairSet expected = brute_force(c, radius, 1.0, 1.0, search.periodic_box());
+    INFO("removed " << fraction << ", appended " << appended << ", particles " << m);
+    REQUIRE(searched_pairs(c, search) == expected);
+    REQUIRE(search.pairs() == int64_t(expected.size()));
+  }
+  REQUIRE_THROWS_WITH(c.store.remove_unkept(std::vector<uint8_t>(3)), Catch::Contains("3 entries for"));
+}
+
 TEST_CASE("morton codes interleave the cell bits", "[foundation]") {
   REQUIRE(morton_code(0, 0) == 0);
   REQUIRE(morton_code(1, 0) == 1);
