@@ -150,7 +150,8 @@ void BM_pipeline_pass(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_pipeline_pass)
-    ->ArgsProduct({benchmark::CreateDenseRange(0, 9, 1), {1, 2}})
+    // Every pass of the table, then the shifting's displacements.
+    ->ArgsProduct({benchmark::CreateDenseRange(0, int64_t(Simulation::pipeline_passes().size()), 1), {1, 2}})
     ->ArgNames({"pass", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -51,8 +51,10 @@ void Simulation::shift_fluid(double vmax2) {
   const int32_t n = store_.size();
   auto x = store_[core_.x], y = store_[core_.y];
   const auto sx = store_[shift_x_], sy = store_[shift_y_];
+  const uint8_t* zone = zone_.valid() ? store_[zone_].data() : nullptr;  // buffers hold their lattice
 #pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
+    if (zone && !in_open_fluid(zone[i])) continue;
     x[i] += sx[i];
     y[i] += sy[i];
   }

@@ -80,7 +80,7 @@ int32_t Simulation::append_particle(ParticleKind kind, int32_t owner, Vec2 posit
   store_[core_.mass][i] = params_.rho0 * params_.dx0 * params_.dx0;  // volume dx0^2 (docs/method.md §13.1)
   store_[core_.kind][i] = static_cast<uint8_t>(kind);
   store_[core_.owner][i] = owner;
-  store_[core_.id][i] = i;
+  store_[core_.id][i] = next_id_++;
   return i;
 }
 

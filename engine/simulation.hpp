@@ -13,6 +13,7 @@
 //   stage_pipeline.cpp      the table of stage passes, the passes, the stage update
 //   time_stepping.cpp       a step: neighbour lists, dt (eq. 29), advection, blow-up check
 //   shifting_step.cpp       particle shifting after the advection
+//   open_boundaries.cpp     inflow and outflow buffers: their state, particles entering and leaving
 //   simulation_state.cpp    the case identity and the state carried between steps (checkpoints)
 //
 // Walls are one layer of boundary particles with a prescribed velocity (walls that slide along
@@ -33,6 +34,7 @@
 #include "engine/fluid_parameters.hpp"
 #include "engine/immersed_boundary.hpp"
 #include "engine/neighbour_search.hpp"
+#include "engine/open_boundary.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/rigid_body.hpp"
 #include "engine/vec2.hpp"
@@ -46,15 +48,24 @@ struct Wall {
   Vec2 velocity{};  // [m/s], constant in time
 };
 
-// Totals over fluid particles (per unit depth).
+// Totals over fluid particles (per unit depth); with open boundaries, over the fluid between them
+// (not the buffers).
 struct FluidMonitor {
   double time = 0;
+  int64_t particles = 0;      // fluid particles counted
   double mass = 0;            // [kg/m]
   Vec2 momentum{};            // [kg/s]
   double kinetic_energy = 0;  // [J/m]
   double max_speed = 0;       // [m/s]
   double mean_density = 0;    // average of rho over the fluid particles [kg/m^3]
   double min_density = 0, max_density = 0;
+};
+
+// The mass that has crossed the open boundaries since the start (per unit depth).
+struct OpenBoundaryTotals {
+  double entered_mass = 0;  // into the fluid from the inflow buffers [kg/m]
+  double left_mass = 0;     // out of the fluid, into an outflow buffer or back into an inflow one [kg/m]
+  int64_t entered = 0, left = 0;  // the same as particle counts (a particle that returns counts -1)
 };
 
 // A run stopped because the state is no longer physical (non-finite values or a density ratio
@@ -99,6 +110,11 @@ class Simulation {
   // Planes the bodies are kept off by the contact force (the channel walls; bodies are kept off
   // each other too, engine/contact.hpp).
   void add_contact_plane(const ContactPlane& plane) { contact_planes_.push_back(plane); }
+  // An inflow or outflow (engine/open_boundary.hpp, docs/method.md §15); the fluid particles the
+  // caller lays out in its buffer become the buffer's at the first step. A case needs at least one
+  // of each, and numerics.hold_fluid_volume off. Throws ParameterError naming the case-file key
+  // (open_boundaries[k].*) of a value that cannot work. Returns the boundary's index.
+  int32_t add_open_boundary(const OpenBoundary& boundary);
   // True if p lies inside a body or closer than `margin` to its surface (for laying out fluid).
   [[nodiscard]] bool inside_any_body(Vec2 p, double margin) const;
 
@@ -154,6 +170,18 @@ class Simulation {
   [[nodiscard]] int32_t fluid_count() const;
   [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
   [[nodiscard]] const std::vector<RigidBody>& bodies() const { return bodies_; }
+  [[nodiscard]] const std::vector<OpenBoundary>& open_boundaries() const { return open_boundaries_; }
+  [[nodiscard]] const OpenBoundaryTotals& open_boundary_totals() const { return open_totals_; }
+  // Where a particle is with respect to the open boundaries (the `zone` field; without open
+  // boundaries there is no such field and every fluid particle is interior).
+  enum class Zone : uint8_t {
+    interior = 0,
+    inflow = 1,    // in an inflow buffer
+    outflow = 2,   // in an outflow buffer
+    entered = 3,   // interior, came from an inflow buffer: its replacement enters at the next build
+    leaving = 4,   // past the back of an outflow buffer or back into an inflow one: removed at the next build
+  };
+  [[nodiscard]] FieldId<uint8_t> zone_field() const { return zone_; }
   [[nodiscard]] double support_radius() const { return kernel_.h; }
   // Particle i for messages: "id 7 (wall 0) at (x, y) m".
   [[nodiscard]] std::string describe_particle(int32_t i) const;
@@ -223,6 +251,20 @@ class Simulation {
   bool shifting_displacements(double vmax2);
   void shift_fluid(double vmax2);  // lists refreshed for r^{n+1}, dr computed and applied
 
+  // ---- open boundaries (open_boundaries.cpp) ----
+  // The buffers' state for the stage: inflow velocity and extrapolated pressure, outflow pressure
+  // and extrapolated velocity (a pass of the stage pipeline; nothing without open boundaries).
+  void pass_open_boundaries();
+  // At the first neighbour-list build: the fluid particles in the buffers become buffer particles.
+  void classify_open_boundary_particles();
+  // After the advection and shifting: particles that crossed a line change zone.
+  void cross_open_boundaries();
+  // Before a neighbour-list build: replacements enter the inflow buffers, leaving particles go.
+  void exchange_open_boundary_particles();
+  [[nodiscard]] bool in_open_fluid(uint8_t zone) const {
+    return zone == uint8_t(Zone::interior) || zone == uint8_t(Zone::entered);
+  }
+
   // ---- case identity (simulation_state.cpp) ----
   // Named numbers that identify the case (parameters, domain, walls, bodies) for checkpoints.
   [[nodiscard]] std::vector<std::pair<std::string, double>> describe_case() const;
@@ -236,6 +278,8 @@ class Simulation {
   std::vector<Wall> walls_;
   std::vector<RigidBody> bodies_;
   std::vector<ContactPlane> contact_planes_;
+  std::vector<OpenBoundary> open_boundaries_;
+  FieldId<uint8_t> zone_;  // registered by the first add_open_boundary
   FieldId<double> ref_x_, ref_y_, ref_nx_, ref_ny_;  // body particles: body-frame position and normal
   FieldId<double> built_x_, built_y_;                // positions at the last neighbour-list build
   FieldId<uint8_t> wall_corner_;                     // 1 at a box's corner particles
@@ -261,6 +305,10 @@ class Simulation {
   std::vector<IbTarget> ib_targets_;
   Stage current_stage_ = Stage::predictor;
 
+  OpenBoundaryTotals open_totals_;
+  int32_t next_id_ = 0;             // the id the next particle gets (ids are never reused)
+  std::vector<int32_t> near_scratch_;  // open boundaries: the fluid near a mirror point
+  std::vector<uint8_t> keep_scratch_;  // open boundaries: the particles kept at an exchange
   double fluid_volume_target_ = 0;  // sum m/rho of the fluid at the first step (0: not yet taken)
   double time_ = 0;
   double dt_ = 0;

@@ -53,6 +53,21 @@ std::vector<std::pair<std::string, double>> Simulation::describe_case() const {
     d.emplace_back(name + " normal.x", c.normal.x);
     d.emplace_back(name + " normal.y", c.normal.y);
   }
+  if (!open_boundaries_.empty()) d.emplace_back("open boundaries", double(open_boundaries_.size()));
+  for (std::size_t k = 0; k < open_boundaries_.size(); ++k) {
+    const auto& b = open_boundaries_[k];
+    const std::string name = "open boundary " + std::to_string(k);
+    d.emplace_back(name + " kind", double(static_cast<int>(b.kind)));
+    d.emplace_back(name + " side", double(static_cast<int>(b.side)));
+    d.emplace_back(name + " position", b.position);
+    d.emplace_back(name + " span_min", b.span_min);
+    d.emplace_back(name + " span_max", b.span_max);
+    d.emplace_back(name + " profile", double(static_cast<int>(b.profile)));
+    d.emplace_back(name + " speed", b.speed);
+    d.emplace_back(name + " ramp_time", b.ramp_time);
+    d.emplace_back(name + " pressure", b.pressure);
+    d.emplace_back(name + " layers", double(b.layers));
+  }
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     const auto& b = bodies_[k];
     const std::string name = "body " + std::to_string(k);
@@ -125,6 +140,10 @@ void Simulation::save_state(CheckpointWriter& out) const {
   out.put(uint8_t(prepared_ ? 1 : 0));
   out.put(uint8_t(lists_ever_built_ ? 1 : 0));
   out.put(neighbour_builds_);
+  if (!open_boundaries_.empty()) {  // the particle count changes: ids and the crossing totals
+    out.put(next_id_);
+    out.put(open_totals_);
+  }
 }
 
 void Simulation::load_state(CheckpointReader& in) {
@@ -145,10 +164,17 @@ void Simulation::load_state(CheckpointReader& in) {
   }
   const auto n = in.get<int32_t>();
   const auto padded = in.get<int32_t>();
-  if (n != store_.size() || padded != store_.padded_size()) {
+  // With open boundaries the count changes in a run; otherwise it is the case's.
+  if (open_boundaries_.empty() && (n != store_.size() || padded != store_.padded_size())) {
     in.fail("holds " + std::to_string(n) + " particles; this case has " + std::to_string(store_.size()));
   }
+  if (n < 0) in.fail("holds a negative particle count " + std::to_string(n));
   ParticleStore restored = store_;
+  restored.resize(n);
+  if (padded != restored.padded_size()) {
+    in.fail("holds " + std::to_string(padded) + " padded entries for " + std::to_string(n) + " particles; this engine pads to " +
+            std::to_string(restored.padded_size()));
+  }
   const auto fields = restored.fields();
   const auto state_fields =
       uint64_t(std::count_if(fields.begin(), fields.end(), [](const auto& f) { return f.role == FieldRole::state; }));
@@ -181,7 +207,15 @@ void Simulation::load_state(CheckpointReader& in) {
   const auto prepared = in.get<uint8_t>();
   const auto lists_ever_built = in.get<uint8_t>();
   const auto neighbour_builds = in.get<int64_t>();
+  int32_t next_id = next_id_;
+  OpenBoundaryTotals open_totals = open_totals_;
+  if (!open_boundaries_.empty()) {
+    next_id = in.get<int32_t>();
+    open_totals = in.get<OpenBoundaryTotals>();
+  }
   store_ = std::move(restored);
+  next_id_ = next_id;
+  open_totals_ = open_totals;
   bodies_ = std::move(bodies);
   fluid_volume_target_ = fluid_volume_target;
   time_ = time;

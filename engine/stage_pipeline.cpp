@@ -23,8 +23,9 @@ bool is_fluid(uint8_t kind) { return kind == static_cast<uint8_t>(ParticleKind::
 std::span<const Simulation::Pass> Simulation::stage_pipeline() {
   // The order of docs/method.md §12. <lap V> (in the first pair pass) comes before the boundary
   // pressure because eq. 13's viscous term needs it; it does not depend on the pressure.
-  static constexpr std::array<Pass, 9> passes{{
+  static constexpr std::array<Pass, 10> passes{{
       {"boundary_kinematics", &Simulation::pass_boundary_kinematics},
+      {"open_boundaries", &Simulation::pass_open_boundaries},
       {"volumes", &Simulation::pass_volumes},
       {"renormalised_velocity_derivatives", &Simulation::pass_renormalised_velocity_derivatives},
       {"boundary_pressure", &Simulation::pass_boundary_pressure},
@@ -324,9 +325,11 @@ void Simulation::update_stage(Stage stage) {
   auto vxn = store_[vx_n_], vyn = store_[vy_n_], rhon = store_[rho_n_];
   const auto ax = store_[ax_], ay = store_[ay_], drho = store_[drho_dt_];
   const double dt = dt_, c2 = params_.c * params_.c, rho0 = params_.rho0, p0 = params_.p0;
+  // Buffer particles keep the state pass_open_boundaries gave them (docs/method.md §15.2).
+  const uint8_t* zone = zone_.valid() ? store_[zone_].data() : nullptr;
 #pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
-    if (!is_fluid(kind[i])) continue;
+    if (!is_fluid(kind[i]) || (zone && !in_open_fluid(zone[i]))) continue;
     if (stage == Stage::predictor) {
       // Predictor: X* = X^n + dt rate(n); keep X^n for the corrector.
       vxn[i] = vx[i];

@@ -56,6 +56,9 @@ bool Simulation::refresh_neighbour_lists() {
     }
     if (max_displacement_since_build() <= half_skin) return false;
   }
+  // Particles enter and leave through the open boundaries only here, where the indices may change.
+  if (!lists_ever_built_) classify_open_boundary_particles();
+  exchange_open_boundary_particles();
   search_.sort_and_build(store_, core_.x, core_.y);
   const int32_t n = store_.size();
   const auto x = store_[core_.x], y = store_[core_.y];
@@ -297,6 +300,7 @@ void Simulation::step() {
   run_stage(Stage::predictor);
   run_stage(Stage::corrector);
   shift_fluid(advect_fluid(fluid_volume_correction()));
+  cross_open_boundaries();
   move_bodies_and_wrap();
   time_ += dt_;
   ++steps_;
@@ -316,10 +320,11 @@ FluidMonitor Simulation::monitor() const {
   const int32_t n = store_.size();
   const auto kind = store_[core_.kind];
   const auto mass = store_[core_.mass], vx = store_[core_.vx], vy = store_[core_.vy], rho = store_[core_.rho];
+  const uint8_t* zone = zone_.valid() ? store_[zone_].data() : nullptr;  // the buffers are not counted
   int64_t fluid = 0;
   // Serial, in particle order: the same sums on any thread count.
   for (int32_t i = 0; i < n; ++i) {
-    if (!is_fluid(kind[i])) continue;
+    if (!is_fluid(kind[i]) || (zone && !in_open_fluid(zone[i]))) continue;
     m.mass += mass[i];
     m.momentum.x += mass[i] * vx[i];
     m.momentum.y += mass[i] * vy[i];
@@ -332,6 +337,7 @@ FluidMonitor Simulation::monitor() const {
     ++fluid;
   }
   if (fluid > 0) m.mean_density /= double(fluid);
+  m.particles = fluid;
   return m;
 }
 
