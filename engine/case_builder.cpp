@@ -23,7 +23,34 @@ SearchDomain search_domain_for(const DomainSpec& d, double dx0) {
   s.y_max = r.periodic_y ? r.y.max : r.y.max + dx0;
   s.periodic_x = r.periodic_x;
   s.periodic_y = r.periodic_y;
+  using Side = OpenBoundary::Side;
+  s.x_min -= d.open_layers[std::size_t(Side::x_min)] * dx0;
+  s.x_max += d.open_layers[std::size_t(Side::x_max)] * dx0;
+  s.y_min -= d.open_layers[std::size_t(Side::y_min)] * dx0;
+  s.y_max += d.open_layers[std::size_t(Side::y_max)] * dx0;
   return s;
+}
+
+DomainSpec with_open_sides(const CaseDescription& c) {
+  DomainSpec d = c.domain;
+  for (const auto& b : c.open_boundaries) d.open_layers[std::size_t(b.side)] = b.layers;
+  return d;
+}
+
+OpenBoundary placed_open_boundary(const CaseDescription& c, std::size_t k) {
+  const DomainSpec d = rounded_domain(c.domain, c.fluid.dx0);
+  OpenBoundary b = c.open_boundaries[k];
+  using Side = OpenBoundary::Side;
+  const bool across_x = b.side == Side::x_min || b.side == Side::x_max;
+  // A line on the far edge sits on the lattice site nearest to it (min + round(length / dx0) dx0),
+  // so that the buffer holds whole columns of the lattice.
+  const double dx0 = c.fluid.dx0;
+  const double x_far = d.x.min + double(std::llround(d.x.length() / dx0)) * dx0;
+  const double y_far = d.y.min + double(std::llround(d.y.length() / dx0)) * dx0;
+  b.position = b.side == Side::x_min ? d.x.min : b.side == Side::x_max ? x_far : b.side == Side::y_min ? d.y.min : y_far;
+  b.span_min = across_x ? d.y.min : d.x.min;
+  b.span_max = across_x ? d.y.max : d.x.max;
+  return b;
 }
 
 LatticeLine lattice_line(const Interval& range, double dx0, bool periodic) {
@@ -32,10 +59,29 @@ LatticeLine lattice_line(const Interval& range, double dx0, bool periodic) {
   return {range.min, dx0, 1, std::max<int64_t>(0, n - 1), 0.0};
 }
 
+std::pair<LatticeLine, LatticeLine> fluid_lattice(const DomainSpec& domain, double dx0) {
+  const DomainSpec d = rounded_domain(domain, dx0);
+  LatticeLine lx = lattice_line(d.x, dx0, d.periodic_x), ly = lattice_line(d.y, dx0, d.periodic_y);
+  using Side = OpenBoundary::Side;
+  const auto extend = [](LatticeLine& l, int low, int high) {
+    // An open end: the site on the line itself and `layers` sites beyond it.
+    if (low > 0) l.first -= low + 1, l.count += low + 1;
+    if (high > 0) l.count += high + 1;
+  };
+  extend(lx, d.open_layers[std::size_t(Side::x_min)], d.open_layers[std::size_t(Side::x_max)]);
+  extend(ly, d.open_layers[std::size_t(Side::y_min)], d.open_layers[std::size_t(Side::y_max)]);
+  return {lx, ly};
+}
+
 int add_box_walls(Simulation& sim, const DomainSpec& domain, const WallSpec& box) {
   const double dx0 = sim.parameters().dx0;
   const DomainSpec d = rounded_domain(domain, dx0);
   const double x0 = d.x.min, x1 = d.x.max, y0 = d.y.min, y1 = d.y.max;
+  using Open = OpenBoundary::Side;
+  // How far the walls along an open side run on: through its buffer.
+  const double run_x0 = d.open_layers[std::size_t(Open::x_min)] * dx0, run_x1 = d.open_layers[std::size_t(Open::x_max)] * dx0;
+  const double run_y0 = d.open_layers[std::size_t(Open::y_min)] * dx0, run_y1 = d.open_layers[std::size_t(Open::y_max)] * dx0;
+  const bool any_open = run_x0 > 0 || run_x1 > 0 || run_y0 > 0 || run_y1 > 0;
   struct Side {
     Vec2 velocity, from, to, normal, plane_point;
   };
@@ -43,16 +89,18 @@ int add_box_walls(Simulation& sim, const DomainSpec& domain, const WallSpec& box
   // Along a periodic direction the layer sits at the half-spacing offsets and does not meet
   // itself across the seam; between walls the bottom and top sides own the corners.
   if (!d.periodic_y) {
-    const Vec2 a = d.periodic_x ? Vec2{x0 + 0.5 * dx0, 0} : Vec2{x0, 0};
-    const Vec2 b = d.periodic_x ? Vec2{x1 - 0.5 * dx0, 0} : Vec2{x1, 0};
-    sides.push_back({box.bottom_velocity, {a.x, y0}, {b.x, y0}, {0, 1}, {x0, y0}});
-    sides.push_back({box.top_velocity, {a.x, y1}, {b.x, y1}, {0, -1}, {x0, y1}});
+    const Vec2 a = d.periodic_x ? Vec2{x0 + 0.5 * dx0, 0} : Vec2{x0 - run_x0, 0};
+    const Vec2 b = d.periodic_x ? Vec2{x1 - 0.5 * dx0, 0} : Vec2{x1 + run_x1, 0};
+    if (!d.open(Open::y_min)) sides.push_back({box.bottom_velocity, {a.x, y0}, {b.x, y0}, {0, 1}, {x0, y0}});
+    if (!d.open(Open::y_max)) sides.push_back({box.top_velocity, {a.x, y1}, {b.x, y1}, {0, -1}, {x0, y1}});
   }
   if (!d.periodic_x) {
-    const double a = d.periodic_y ? y0 + 0.5 * dx0 : y0 + dx0;
-    const double b = d.periodic_y ? y1 - 0.5 * dx0 : y1 - dx0;
-    sides.push_back({box.left_velocity, {x0, a}, {x0, b}, {1, 0}, {x0, y0}});
-    sides.push_back({box.right_velocity, {x1, a}, {x1, b}, {-1, 0}, {x1, y0}});
+    // Between a bottom and a top wall the side starts a spacing off them; along an open bottom or
+    // top it runs through the buffer.
+    const double a = d.periodic_y ? y0 + 0.5 * dx0 : d.open(Open::y_min) ? y0 - run_y0 : y0 + dx0;
+    const double b = d.periodic_y ? y1 - 0.5 * dx0 : d.open(Open::y_max) ? y1 + run_y1 : y1 - dx0;
+    if (!d.open(Open::x_min)) sides.push_back({box.left_velocity, {x0, a}, {x0, b}, {1, 0}, {x0, y0}});
+    if (!d.open(Open::x_max)) sides.push_back({box.right_velocity, {x1, a}, {x1, b}, {-1, 0}, {x1, y0}});
   }
   std::vector<std::pair<Vec2, int32_t>> walls;  // one wall per distinct velocity
   for (const auto& s : sides) {
@@ -65,7 +113,7 @@ int add_box_walls(Simulation& sim, const DomainSpec& domain, const WallSpec& box
     }
     const int32_t first = sim.store().size();
     sim.add_wall_segment(wall, s.from, s.to, s.normal);
-    if (!d.periodic_x && !d.periodic_y && s.normal.x == 0) {  // the bottom and top sides hold the corners
+    if (!d.periodic_x && !d.periodic_y && !any_open && s.normal.x == 0) {  // the bottom and top sides hold the corners
       sim.mark_wall_corner(first);
       sim.mark_wall_corner(sim.store().size() - 1);
     }
@@ -98,7 +146,7 @@ int64_t fill_fluid(Simulation& sim, const DomainSpec& domain, const InitialVeloc
   const auto& p = sim.parameters();
   const double dx0 = p.dx0;
   const DomainSpec d = rounded_domain(domain, dx0);
-  const LatticeLine lx = lattice_line(d.x, dx0, d.periodic_x), ly = lattice_line(d.y, dx0, d.periodic_y);
+  const auto [lx, ly] = fluid_lattice(d, dx0);
   const bool ib = p.body_method == BodyMethod::immersed_boundary;
   const auto box = sim.search().periodic_box();
   std::vector<const WallSpec*> segments;
@@ -149,19 +197,21 @@ int64_t fill_fluid(Simulation& sim, const DomainSpec& domain, const InitialVeloc
 }
 
 std::unique_ptr<Simulation> build_simulation(const CaseDescription& c) {
-  auto sim = std::make_unique<Simulation>(c.fluid, search_domain_for(c.domain, c.fluid.dx0));
+  const DomainSpec domain = with_open_sides(c);
+  auto sim = std::make_unique<Simulation>(c.fluid, search_domain_for(domain, c.fluid.dx0));
+  for (std::size_t k = 0; k < c.open_boundaries.size(); ++k) sim->add_open_boundary(placed_open_boundary(c, k));
   for (const auto& w : c.walls) {
     if (w.type == WallType::box) {
-      add_box_walls(*sim, c.domain, w);
+      add_box_walls(*sim, domain, w);
     } else {
-      add_segment_wall(*sim, c.domain, w);
+      add_segment_wall(*sim, domain, w);
     }
   }
   for (const auto& b : c.bodies) {
     sim->add_body(make_shape(b.shape), b.density, BodyState{b.position, b.angle, b.velocity, b.angular_velocity},
                   make_motion(b.motion));
   }
-  fill_fluid(*sim, c.domain, c.initial_velocity, c.walls);
+  fill_fluid(*sim, domain, c.initial_velocity, c.walls);
   return sim;
 }
 

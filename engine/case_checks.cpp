@@ -1,6 +1,7 @@
 #include "engine/case_checks.hpp"
 
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -186,10 +187,10 @@ double available_memory_bytes() {
 
 CaseSize estimate_size(const CaseDescription& c) {
   const double dx0 = c.fluid.dx0;
-  const DomainSpec d = rounded_domain(c.domain, dx0);
+  const DomainSpec d = rounded_domain(with_open_sides(c), dx0);
   CaseSize s;
-  const LatticeLine lx = lattice_line(d.x, dx0, d.periodic_x), ly = lattice_line(d.y, dx0, d.periodic_y);
-  s.fluid = lx.count * ly.count;
+  const auto [lx, ly] = fluid_lattice(d, dx0);
+  s.fluid = lx.count * ly.count;  // the buffers included; the walls' run through them is not counted
   for (const auto& w : c.walls) {
     if (w.type == WallType::box) {
       if (!d.periodic_y) s.wall += 2 * (d.periodic_x ? lx.count : std::llround(d.x.length() / dx0) + 1);
@@ -277,6 +278,39 @@ void check_case(const CaseDescription& c) {
       throw ParameterError(dir.key, "[" + num(given.min) + ", " + num(given.max) + "]",
                            std::string("the periodic length in ") + dir.axis + " (" + num(dir.range.length()) +
                                " m) must be at least two search radii 2 (h + skin) = " + num(2 * search_radius) + " m");
+    }
+  }
+
+  // Open boundaries: each on its own non-periodic side, a buffer the kernel cannot see past, at
+  // least one inflow and one outflow, and the fluid volume free to change.
+  {
+    int inflows = 0, outflows = 0;
+    std::array<int, 4> taken{-1, -1, -1, -1};
+    for (std::size_t k = 0; k < c.open_boundaries.size(); ++k) {
+      const OpenBoundary& b = c.open_boundaries[k];
+      const std::string path = "open_boundaries[" + std::to_string(k) + "]";
+      const std::string side(choice_names(b.side)[std::size_t(b.side)]);
+      const bool across_x = b.side == OpenBoundary::Side::x_min || b.side == OpenBoundary::Side::x_max;
+      if (across_x ? d.periodic_x : d.periodic_y) {
+        throw ParameterError(path + ".side", "\"" + side + "\"",
+                             std::string("the domain is periodic in ") + (across_x ? "x" : "y") +
+                                 ": an open boundary must open a non-periodic side");
+      }
+      if (const int other = taken[std::size_t(b.side)]; other >= 0) {
+        throw ParameterError(path + ".side", "\"" + side + "\"",
+                             "open_boundaries[" + std::to_string(other) + "] already opens this side");
+      }
+      taken[std::size_t(b.side)] = int(k);
+      validate(placed_open_boundary(c, k), path, dx0, kernels::support_over_spacing * dx0, c.fluid.neighbour_skin_dx0);
+      (b.kind == OpenBoundary::Kind::inflow ? inflows : outflows) += 1;
+    }
+    if (!c.open_boundaries.empty() && (inflows == 0 || outflows == 0)) {
+      throw ParameterError("open_boundaries", std::to_string(inflows) + " inflow(s), " + std::to_string(outflows) + " outflow(s)",
+                           "a through-flow needs at least one inflow and one outflow");
+    }
+    if (!c.open_boundaries.empty() && c.fluid.hold_fluid_volume) {
+      throw ParameterError("numerics.hold_fluid_volume", "true",
+                           "must be false with open boundaries: the fluid's volume changes as particles enter and leave");
     }
   }
 

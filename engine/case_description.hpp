@@ -6,6 +6,7 @@
 // The format is versioned (`ibsph_case`) and keyed by name, so that shapes, boundary types and
 // a third dimension can be added as new keys and new `type` values without changing what an
 // existing file means.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "engine/fluid_parameters.hpp"
+#include "engine/open_boundary.hpp"
 #include "engine/parameter_table.hpp"
 #include "engine/vec2.hpp"
 
@@ -33,6 +35,12 @@ struct CaseHeader {
 struct DomainSpec {
   Interval x{}, y{};  // [m]
   bool periodic_x = false, periodic_y = false;
+  // Buffer depth [dx0] of the open boundary on each side (indexed by OpenBoundary::Side: x_min,
+  // x_max, y_min, y_max), 0 for a closed side. Not a key: set from open_boundaries by
+  // with_open_sides() (engine/case_builder.hpp). An open side has no box wall, the walls along
+  // it run on through the buffer, and the fluid lattice fills the buffer.
+  std::array<int, 4> open_layers{};
+  [[nodiscard]] bool open(OpenBoundary::Side s) const { return open_layers[std::size_t(s)] > 0; }
 };
 
 enum class WallType : uint8_t { box, segment };
@@ -114,6 +122,9 @@ struct CaseDescription {
   std::vector<WallSpec> walls;
   InitialVelocitySpec initial_velocity;
   std::vector<BodySpec> bodies;
+  // Inflows and outflows, each on one side of the domain (its line on the domain's edge, its
+  // span the domain's extent along it: set by the builder, not keys).
+  std::vector<OpenBoundary> open_boundaries;
   OutputSpec output;
 };
 

@@ -308,7 +308,7 @@ CaseDescription read_case(const json& root, const std::string& default_name) {
   top.add(case_header_table());
   top.add(fluid_parameter_table());
   top.leaves.emplace(nu_key);
-  top.opaque = {"domain", "walls", "initial_velocity", "bodies", "output"};
+  top.opaque = {"domain", "walls", "open_boundaries", "initial_velocity", "bodies", "output"};
   check_keys(root, "", top);
 
   read_rows(root, "", case_header_table(), c.header);
@@ -368,6 +368,19 @@ CaseDescription read_case(const json& root, const std::string& default_name) {
       side("top", c.domain.periodic_y, "y");
     }
     c.walls.push_back(w);
+  }
+
+  // The open boundaries.
+  const json& open = array_at(root, "open_boundaries");
+  for (std::size_t k = 0; k < open.size(); ++k) {
+    const std::string path = indexed("open_boundaries", k);
+    OpenBoundary b;
+    b.kind = read_type<OpenBoundary::Kind>(open[k], path);
+    KeySet keys;
+    keys.add(open_boundary_table(b.kind));
+    check_keys(open[k], path, keys);
+    read_rows(open[k], path, open_boundary_table(b.kind), b);
+    c.open_boundaries.push_back(b);
   }
 
   // The fluid's initial velocity.
@@ -468,6 +481,14 @@ json write_case(const CaseDescription& c) {
       if (c.domain.periodic_y) entry["velocity_m_s"].erase("bottom"), entry["velocity_m_s"].erase("top");
     }
     root["walls"].push_back(entry);
+  }
+  if (!c.open_boundaries.empty()) {
+    root["open_boundaries"] = json::array();
+    for (const auto& b : c.open_boundaries) {
+      json entry = json::object();
+      write_rows(entry, open_boundary_table(b.kind), b);
+      root["open_boundaries"].push_back(entry);
+    }
   }
   root["initial_velocity"] = json::object();
   write_rows(root["initial_velocity"], initial_velocity_table(c.initial_velocity.type), c.initial_velocity);

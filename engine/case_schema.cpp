@@ -161,6 +161,36 @@ const std::vector<Parameter<InitialVelocitySpec>>& initial_velocity_table(Initia
   return rest;
 }
 
+const std::vector<Parameter<OpenBoundary>>& open_boundary_table(OpenBoundary::Kind kind) {
+  using S = OpenBoundary;
+  static const std::vector<Parameter<S>> inflow{
+      parameter<S, &S::kind>("type", "", finite, "inflow: fluid enters through this side at a prescribed velocity"),
+      parameter<S, &S::side>("side", "", finite, "the side of the domain it opens; its walls run on through the buffer",
+                             true),
+      parameter<S, &S::profile>("profile", "", finite,
+                                "uniform, or parabolic across the side from wall to wall (mean 2/3 of the speed)"),
+      parameter<S, &S::speed>("speed_m_s", "m/s", non_negative,
+                              "speed into the domain, normal to the side; the centre-line speed of a parabolic profile",
+                              true),
+      parameter<S, &S::ramp_time>("ramp_time_s", "s", positive,
+                                  "the speed rises as sin^2(pi t / (2 T)) over this time T", true),
+      parameter<S, &S::layers>("layers", "", at_least(1),
+                               "depth of the buffer of particles beyond the side [dx0]; at least the kernel support "
+                               "plus half the neighbour skin (2.7 with the defaults)"),
+  };
+  static const std::vector<Parameter<S>> outflow{
+      parameter<S, &S::kind>("type", "", finite,
+                             "outflow: fluid leaves through this side at a prescribed pressure, velocity extrapolated"),
+      parameter<S, &S::side>("side", "", finite, "the side of the domain it opens; its walls run on through the buffer",
+                             true),
+      parameter<S, &S::pressure>("pressure_Pa", "Pa", finite, "pressure of the buffer"),
+      parameter<S, &S::layers>("layers", "", at_least(1),
+                               "depth of the buffer of particles beyond the side [dx0]; at least the kernel support "
+                               "plus half the neighbour skin (2.7 with the defaults)"),
+  };
+  return kind == OpenBoundary::Kind::inflow ? inflow : outflow;
+}
+
 const std::vector<Parameter<OutputSpec>>& output_table() {
   using S = OutputSpec;
   static const std::vector<Parameter<S>> table{
@@ -220,6 +250,8 @@ std::vector<KeyReference> case_key_reference() {
   add_rows(rows, "domain", domain_table());
   add_rows(rows, "walls[] (type box)", wall_table(WallType::box));
   add_rows(rows, "walls[] (type segment)", wall_table(WallType::segment));
+  add_rows(rows, "open_boundaries[] (type inflow)", open_boundary_table(OpenBoundary::Kind::inflow));
+  add_rows(rows, "open_boundaries[] (type outflow)", open_boundary_table(OpenBoundary::Kind::outflow));
   for (const auto type : {InitialVelocityType::rest, InitialVelocityType::uniform, InitialVelocityType::linear_in_y,
                           InitialVelocityType::taylor_green}) {
     add_rows(rows, "initial_velocity (type " + std::string(choice_names(type)[std::size_t(type)]) + ")",

@@ -24,6 +24,7 @@ const std::vector<Parameter<BodySpec>>& body_table();           // each entry of
 const std::vector<Parameter<MotionSpec>>& motion_table(BodyMotion type);  // "bodies[k].motion" as an object
 const std::vector<Parameter<InitialVelocitySpec>>& initial_velocity_table(InitialVelocityType type);
 const std::vector<Parameter<OutputSpec>>& output_table();       // "output"
+const std::vector<Parameter<OpenBoundary>>& open_boundary_table(OpenBoundary::Kind kind);  // each entry of "open_boundaries"
 
 // The kinematic viscosity, the alternative to fluid.mu_Pa_s (mu = nu rho0).
 inline constexpr std::string_view nu_key = "fluid.nu_m2_s";

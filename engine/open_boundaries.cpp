@@ -66,7 +66,7 @@ void Simulation::classify_open_boundary_particles() {
       const auto& b = open_boundaries_[k];
       const double depth = b.depth({x[i], y[i]});
       if (depth <= 0) continue;
-      if (depth > b.layers * params_.dx0) {
+      if (depth > (b.layers + 1e-6) * params_.dx0) {  // the back column itself lies on the depth, up to round-off
         throw ParameterError(boundary_path(k) + ".layers", std::to_string(b.layers),
                              "fluid particle " + describe_particle(i) + " lies " + format_number(depth) +
                                  " m behind the line, beyond the buffer's back: lay out the fluid up to it only");

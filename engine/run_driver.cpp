@@ -32,13 +32,14 @@ npy::RecordTable make_body_table() {
 npy::RecordTable make_fluid_table() {
   return npy::RecordTable({{"t", 'f'}, {"mass", 'f'}, {"momentum_x", 'f'}, {"momentum_y", 'f'},
                            {"kinetic_energy", 'f'}, {"max_speed", 'f'}, {"mean_density", 'f'}, {"min_density", 'f'},
-                           {"max_density", 'f'}});
+                           {"max_density", 'f'}, {"particles", 'i'}, {"entered_mass", 'f'}, {"left_mass", 'f'}});
 }
 
 void record_fluid(const Simulation& sim, npy::RecordTable& table) {
   const FluidMonitor m = sim.monitor();
+  const OpenBoundaryTotals& open = sim.open_boundary_totals();
   table.append({sim.time(), m.mass, m.momentum.x, m.momentum.y, m.kinetic_energy, m.max_speed, m.mean_density,
-                m.min_density, m.max_density});
+                m.min_density, m.max_density, int32_t(m.particles), open.entered_mass, open.left_mass});
 }
 
 void record_bodies(const Simulation& sim, npy::RecordTable& table) {

@@ -49,7 +49,7 @@ fs::path write_case(const TempDir& dir, const std::string& name, const std::stri
 }  // namespace
 
 TEST_CASE("case files: read, write, read again gives the same case, bit for bit", "[case]") {
-  for (const char* name : {"falling_cylinder", "couette_migration"}) {
+  for (const char* name : {"falling_cylinder", "couette_migration", "open_channel"}) {
     INFO(name);
     const CaseDescription first = read_case(scenario_case(name), name);
     const json resolved = write_case(first);
@@ -236,6 +236,41 @@ TEST_CASE("case files: bad case files exit 2 naming key, value and rule, and wri
     CHECK(tree(pre) == pre_tree);
     refused += o.exit_code == 2 ? 1 : 0;
   }
+  // Open boundaries, each breaking the open channel (scenarios/open_channel) in one place.
+  const std::vector<Bad> bad_open{
+      {"outflow without an inflow", [](json& c) { c["open_boundaries"].erase(0); },
+       "open_boundaries = 0 inflow(s), 1 outflow(s): a through-flow needs at least one inflow and one outflow"},
+      {"buffer thinner than the support", set("open_boundaries[1].layers", 2),
+       "open_boundaries[1].layers = 2: the buffer (0.02 m) must be at least the kernel support plus half the neighbour skin"},
+      {"inflow through a periodic side",
+       [](json& c) {
+         c["domain"]["periodic_x"] = true;
+         c["domain"].erase("periodic_y");
+       },
+       "open_boundaries[0].side = \"x_min\": the domain is periodic in x: an open boundary must open a non-periodic side"},
+      {"zero ramp time", set("open_boundaries[0].ramp_time_s", 0), "open_boundaries[0].ramp_time_s = 0: must be positive"},
+      {"negative ramp time", set("open_boundaries[0].ramp_time_s", -1),
+       "open_boundaries[0].ramp_time_s = -1: must be positive"},
+      {"two boundaries on one side", set("open_boundaries[1].side", "x_min"),
+       "open_boundaries[1].side = \"x_min\": open_boundaries[0] already opens this side"},
+      {"unknown open-boundary type", set("open_boundaries[1].type", "exit"),
+       "open_boundaries[1].type = \"exit\": unknown type; must be one of inflow, outflow"},
+      {"volume held with open boundaries", set("numerics.hold_fluid_volume", true),
+       "numerics.hold_fluid_volume = true: must be false with open boundaries"},
+  };
+  for (const auto& b : bad_open) {
+    json c = scenario_case("open_channel");
+    set_path(c, "t_end_s", 0.01);
+    b.edit(c);
+    const fs::path file = write_case(dir, "bad.json", c.dump(2));
+    INFO(b.what << ": " << c.dump(2));
+    const Outcome o = run(runner, {"run", file.string(), "--out", pre.string(), "--overwrite", "--quiet"}, dir);
+    INFO("stderr: " << o.stderr_text);
+    CHECK(o.exit_code == 2);
+    CHECK_THAT(o.stderr_text, Contains(b.expected));
+    CHECK(tree(pre) == pre_tree);
+    refused += o.exit_code == 2 ? 1 : 0;
+  }
   // Files that are not valid JSON, or not JSON the format can hold.
   const std::vector<std::pair<std::string, std::string>> texts{
       {"{\n  \"t_end_s\": 0.01\n  \"name\": \"x\"\n}\n", "bad.json: line 3, column 8: not valid JSON: syntax error while parsing object"},
@@ -265,7 +300,7 @@ TEST_CASE("case files: bad case files exit 2 naming key, value and rule, and wri
     CHECK(tree(pre) == pre_tree);
     refused += (o.exit_code == 2) + (p.exit_code == 2);
   }
-  const std::size_t total = bad.size() + texts.size() + 2;
+  const std::size_t total = bad.size() + bad_open.size() + texts.size() + 2;
   std::printf("case files: %d of %zu distinct bad cases refused with exit code 2, nothing written\n", refused, total);
   REQUIRE(refused == int(total));
 }

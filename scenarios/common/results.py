@@ -72,7 +72,7 @@ class Run:
     @property
     def fluid(self):
         """fluid.npy: one row per record (t, mass, momentum_x/y, kinetic_energy, max_speed, mean/min/max
-        density)."""
+        density, particles, entered_mass, left_mass)."""
         return np.load(os.path.join(self.dir, "fluid.npy"))
 
     def radius(self, body=0):
