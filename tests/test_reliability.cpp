@@ -379,6 +379,36 @@ TEST_CASE("reliability: both scenarios with --method ib stopped by SIGINT and re
   }
 }
 
+TEST_CASE("reliability: an open channel stopped by SIGINT and resumed ends with the bytes of an uninterrupted run",
+          "[reliability][scenario][open]") {
+  // scenarios/open_channel shortened: a 0.5 s ramp and 3 s, so that about 25 columns enter and
+  // leave (the particle count changes, new ids are issued) on each side of the interruption.
+  TempDir dir;
+  const std::string runner = IBSPH_RUNNER;
+  const std::string open_case = std::string(IBSPH_SOURCE_DIR) + "/scenarios/open_channel/case.json";
+  const std::vector<std::string> args{"run", open_case, "--set", "open_boundaries[0].ramp_time_s=0.5", "--t-end", "3",
+                                      "--set", "output.snapshot_interval_s=0.5", "--quiet"};
+  const fs::path whole = dir / "whole";
+  REQUIRE(run(runner, args + std::vector<std::string>{"--out", whole.string()}, dir).exit_code == 0);
+  const int steps = read_json(whole / "run.json")["steps"];
+  REQUIRE(steps > 100);
+  const int stop = random_between(steps / 4, 3 * steps / 4);
+  INFO("stopped after step " << stop << " of " << steps);
+  const fs::path out = dir / "sigint";
+  const Outcome first = run(
+      runner, args + std::vector<std::string>{"--out", out.string(), "--debug-stop-after-steps", std::to_string(stop)}, dir);
+  INFO("stderr: " << first.stderr_text);
+  REQUIRE(first.exit_code == 130);
+  const Outcome second =
+      run(runner, args + std::vector<std::string>{"--out", out.string(), "--resume", out.string(), "--threads", "2"}, dir);
+  INFO("resume stderr: " << second.stderr_text);
+  REQUIRE(second.exit_code == 0);
+  require_same_outputs(out, whole);
+  REQUIRE(read_bytes(out / "fluid.npy") == read_bytes(whole / "fluid.npy"));  // counts and crossed mass too
+  std::printf("open channel: SIGINT after step %d of %d, resumed on 2 threads: fluid.npy and snapshots byte-identical\n",
+              stop, steps);
+}
+
 TEST_CASE("reliability: 1 and 2 threads give the same bytes", "[reliability][scenario]") {
   const auto t0 = std::chrono::steady_clock::now();
   TempDir dir;
