@@ -99,7 +99,8 @@ std::vector<int32_t> sorted_ids(const Simulation& s) {
 
 }  // namespace
 
-TEST_CASE("open boundaries: a uniform stream through a channel holds its mass and its velocity", "[open]") {
+// [long]: 5 s (the stream) and 60 s (Poiseuille) of CPU in Release, out of the sanitizer build's reach.
+TEST_CASE("open boundaries: a uniform stream through a channel holds its mass and its velocity", "[open][long]") {
   // Issue bounds: over 10 flow-through times the particle count within 0.5 % of its mean, the mass
   // in minus the mass out within 0.5 % of the throughput, the velocity away from the ends within
   // 1 % of the prescribed one. Measured from t = 10 s (past the ramp and the walls' start-up,
@@ -164,7 +165,7 @@ TEST_CASE("open boundaries: a uniform stream through a channel holds its mass an
               mean, worst_count, entered, left, throughput, worst_u, worst_v);
 }
 
-TEST_CASE("open boundaries: plane Poiseuille flow from a parabolic inflow keeps its profile and pressure", "[open]") {
+TEST_CASE("open boundaries: plane Poiseuille flow from a parabolic inflow keeps its profile and pressure", "[open][long]") {
   // u(y) = 4 U y (H - y) / H^2 between fixed walls, dp/dx = -8 mu U / H^2, p = 0 at the outflow.
   // Issue bounds: the developed profile within 1 % of the analytic one, no pressure drift (the
   // pressure at the channel's middle moves by less than 1 % of the drop along the channel from
