@@ -167,6 +167,43 @@ def sph_sample(particles, points, dx0, fields=("vx", "vy"), kinds=(0, 1, 2), per
     return out
 
 
+def force_coefficients(run, body=0):
+    """(t, c_D, c_L, U, D) of a body in a channel fed by an open-boundary inflow:
+    c = 2 F / (rho0 U^2 D) with F per unit depth (bodies.npy fx, fy), U the inflow's mean speed
+    (2/3 of the centre-line speed for a parabolic profile) and D the body's diameter (circles)."""
+    inflow = next(b for b in run.case["open_boundaries"] if b["type"] == "inflow")
+    mean_speed = inflow["speed_m_s"] * (2.0 / 3.0 if inflow.get("profile", "uniform") == "parabolic" else 1.0)
+    diameter = 2 * run.radius(body)
+    rows = run.all_bodies[run.all_bodies["body"] == body]
+    scale = 0.5 * run.rho0 * mean_speed ** 2 * diameter
+    return rows["t"], rows["fx"] / scale, rows["fy"] / scale, mean_speed, diameter
+
+
+def plot_force_coefficients(curves, bands, limits, title, out):
+    """c_D and c_L against time, one curve per (label, t, c_D, c_L), over the reference bands
+    {"cD": (low, high, label), "cL": (low, high)}; limits {"cD": (lo, hi), "cL": (lo, hi)}. Returns
+    the path written, or None without matplotlib."""
+    plt = _pyplot()
+    if plt is None:
+        return None
+    fig, (a, b) = plt.subplots(2, 1, figsize=(6.5, 5.2), sharex=True, layout="constrained")
+    for label, t, cd, cl in curves:
+        a.plot(t, cd, lw=0.7, label=label)
+        b.plot(t, cl, lw=0.7, label=label)
+    a.axhspan(bands["cD"][0], bands["cD"][1], color="k", alpha=0.2, label=bands["cD"][2])
+    b.axhspan(bands["cL"][0], bands["cL"][1], color="k", alpha=0.2)
+    a.set_ylim(*limits["cD"])
+    b.set_ylim(*limits["cL"])
+    a.set_ylabel("c_D")
+    b.set_ylabel("c_L")
+    b.set_xlabel("t [s]")
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+    a.legend(fontsize=7)
+    a.set_title(title)
+    return save_figure(plt, fig, out)
+
+
 def analysis_parser(doc):
     """The command line every analysis script starts from: RUN_DIR ..., --check, --no-figures."""
     import argparse
