@@ -222,8 +222,8 @@ TEST_CASE("case files: bad case files exit 2 naming key, value and rule, and wri
        "solid.ib.marker_retraction_dx0 = 3: the retraction 0.00075 m must be less than half the radius"},
   };
   int refused = 0;
-  for (const auto& b : bad) {
-    json c = coarse_falling();
+  // Each bad case: `base` broken by its edit, run into the earlier run's folder.
+  const auto refuse = [&](const Bad& b, json c) {
     b.edit(c);
     std::string text = c.dump(2);
     if (const auto at = text.find("\"<1e999>\""); at != std::string::npos) text.replace(at, 9, "1e999");
@@ -235,7 +235,8 @@ TEST_CASE("case files: bad case files exit 2 naming key, value and rule, and wri
     CHECK_THAT(o.stderr_text, Contains(b.expected));
     CHECK(tree(pre) == pre_tree);
     refused += o.exit_code == 2 ? 1 : 0;
-  }
+  };
+  for (const auto& b : bad) refuse(b, coarse_falling());
   // Open boundaries, each breaking the open channel (scenarios/open_channel) in one place.
   const std::vector<Bad> bad_open{
       {"outflow without an inflow", [](json& c) { c["open_boundaries"].erase(0); },
@@ -258,19 +259,9 @@ TEST_CASE("case files: bad case files exit 2 naming key, value and rule, and wri
       {"volume held with open boundaries", set("numerics.hold_fluid_volume", true),
        "numerics.hold_fluid_volume = true: must be false with open boundaries"},
   };
-  for (const auto& b : bad_open) {
-    json c = scenario_case("open_channel");
-    set_path(c, "t_end_s", 0.01);
-    b.edit(c);
-    const fs::path file = write_case(dir, "bad.json", c.dump(2));
-    INFO(b.what << ": " << c.dump(2));
-    const Outcome o = run(runner, {"run", file.string(), "--out", pre.string(), "--overwrite", "--quiet"}, dir);
-    INFO("stderr: " << o.stderr_text);
-    CHECK(o.exit_code == 2);
-    CHECK_THAT(o.stderr_text, Contains(b.expected));
-    CHECK(tree(pre) == pre_tree);
-    refused += o.exit_code == 2 ? 1 : 0;
-  }
+  json open_channel = scenario_case("open_channel");
+  set_path(open_channel, "t_end_s", 0.01);
+  for (const auto& b : bad_open) refuse(b, open_channel);
   // Files that are not valid JSON, or not JSON the format can hold.
   const std::vector<std::pair<std::string, std::string>> texts{
       {"{\n  \"t_end_s\": 0.01\n  \"name\": \"x\"\n}\n", "bad.json: line 3, column 8: not valid JSON: syntax error while parsing object"},
