@@ -16,6 +16,12 @@ bool is_fluid(uint8_t kind) { return kind == static_cast<uint8_t>(ParticleKind::
 
 std::string boundary_path(std::size_t k) { return "open_boundaries[" + std::to_string(k) + "]"; }
 
+// p moved along boundary b's line to the coordinate s (its depth kept).
+Vec2 on_row(const OpenBoundary& b, Vec2 p, double s) {
+  const bool across_x = b.side == OpenBoundary::Side::x_min || b.side == OpenBoundary::Side::x_max;
+  return across_x ? Vec2{p.x, s} : Vec2{s, p.y};
+}
+
 // A value at a point from the fluid around it, exact for a linear field (the moment matrix of the
 // kernel-weighted neighbours; Shepard's zeroth-order average where that matrix is singular, as
 // with neighbours along one line only).
@@ -41,7 +47,10 @@ int32_t Simulation::add_open_boundary(const OpenBoundary& boundary) {
     throw ParameterError("numerics.hold_fluid_volume", "true",
                          "must be false with open boundaries: the fluid's volume changes as particles enter and leave");
   }
-  if (!zone_.valid()) zone_ = store_.add_byte("zone", FieldRole::state, uint8_t(Zone::interior));
+  if (!zone_.valid()) {
+    zone_ = store_.add_byte("zone", FieldRole::state, uint8_t(Zone::interior));
+    buffer_row_ = store_.add_real("buffer_row");
+  }
   open_boundaries_.push_back(boundary);
   return static_cast<int32_t>(k);
 }
@@ -59,6 +68,7 @@ void Simulation::classify_open_boundary_particles() {
   const auto x = store_[core_.x], y = store_[core_.y];
   auto zone = store_[zone_];
   auto owner = store_[core_.owner];
+  auto row = store_[buffer_row_];
   std::vector<int64_t> count(open_boundaries_.size(), 0);
   for (int32_t i = 0; i < n; ++i) {
     if (!is_fluid(kind[i])) continue;
@@ -73,6 +83,7 @@ void Simulation::classify_open_boundary_particles() {
       }
       zone[i] = uint8_t(b.kind == OpenBoundary::Kind::inflow ? Zone::inflow : Zone::outflow);
       owner[i] = int32_t(k);
+      row[i] = b.along({x[i], y[i]});
       ++count[k];
       break;
     }
@@ -229,14 +240,24 @@ void Simulation::exchange_open_boundary_particles() {
   auto x = store_[core_.x], y = store_[core_.y], vx = store_[core_.vx], vy = store_[core_.vy];
   auto rho = store_[core_.rho], p = store_[core_.p], mass = store_[core_.mass];
   auto kind = store_[core_.kind];
+  auto row = store_[buffer_row_];
   const double inv_c2 = 1.0 / (params_.c * params_.c);
   int32_t j = n;
   for (int32_t i = 0; i < n; ++i) {
+    if (zone[i] == uint8_t(Zone::inflow)) {
+      // Back on its row: a particle whose entry was undone moved with the fluid meanwhile (here,
+      // where the lists are rebuilt next, a particle may move).
+      const Vec2 r = on_row(open_boundaries_[std::size_t(owner[i])], {x[i], y[i]}, row[i]);
+      x[i] = r.x;
+      y[i] = r.y;
+      continue;
+    }
     if (zone[i] != uint8_t(Zone::entered)) continue;
-    // The replacement enters one buffer depth behind the particle that left the buffer, on its
-    // lattice row: the buffer's lattice stays whole.
+    // The replacement enters one buffer depth behind the particle that left the buffer, on that
+    // particle's row of the buffer (it may have moved across the rows since it entered): every
+    // row keeps its lattice spacing and the rows stay apart.
     const auto& b = open_boundaries_[std::size_t(owner[i])];
-    const Vec2 r = Vec2{x[i], y[i]} - (b.layers * params_.dx0) * b.inward_normal();
+    const Vec2 r = on_row(b, Vec2{x[i], y[i]} - (b.layers * params_.dx0) * b.inward_normal(), row[i]);
     const Vec2 v = b.inflow_velocity(time_, b.along(r));
     kind[j] = static_cast<uint8_t>(ParticleKind::fluid);
     x[j] = r.x;
@@ -248,6 +269,7 @@ void Simulation::exchange_open_boundary_particles() {
     mass[j] = params_.rho0 * params_.dx0 * params_.dx0;
     owner[j] = owner[i];
     zone[j] = uint8_t(Zone::inflow);
+    row[j] = row[i];
     id[j] = next_id_++;
     ++j;
     zone[i] = uint8_t(Zone::interior);

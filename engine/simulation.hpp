@@ -280,6 +280,7 @@ class Simulation {
   std::vector<ContactPlane> contact_planes_;
   std::vector<OpenBoundary> open_boundaries_;
   FieldId<uint8_t> zone_;  // registered by the first add_open_boundary
+  FieldId<double> buffer_row_;  // an inflow buffer particle's coordinate along the line (its lattice row)
   FieldId<double> ref_x_, ref_y_, ref_nx_, ref_ny_;  // body particles: body-frame position and normal
   FieldId<double> built_x_, built_y_;                // positions at the last neighbour-list build
   FieldId<uint8_t> wall_corner_;                     // 1 at a box's corner particles

@@ -3,6 +3,7 @@
 // results independent of the thread count and a resumed run bit-exact; bad input is refused.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -168,13 +169,13 @@ TEST_CASE("open boundaries: a uniform stream through a channel holds its mass an
 TEST_CASE("open boundaries: plane Poiseuille flow from a parabolic inflow keeps its profile and pressure", "[open][long]") {
   // u(y) = 4 U y (H - y) / H^2 between fixed walls, dp/dx = -8 mu U / H^2, p = 0 at the outflow.
   // Issue bounds: the developed profile within 1 % of the analytic one, no pressure drift (the
-  // pressure at the channel's middle moves by less than 1 % of the drop along the channel from
-  // t = 6 s to 10 s, 4 viscous times H^2 / (pi^2 nu) after the ramp).
-  // 20 spacings across. The pressure gradient converges at second order: +23.1, +4.0, +0.87 % of
-  // the analytic value at 10, 20, 40 rows (measured with this test at those rows); 5 % at 20 rows
-  // covers the measured 4.0 % and the 3.5 % the 40-row figure gives at second order. The profile:
-  // 0.92, 0.31, 0.32 % of U.
-  const int rows = 20;
+  // slope of the pressure at the channel's middle from t = 6 s to 10 s, 4 viscous times
+  // H^2 / (pi^2 nu) after the ramp, moves it by less than 1 % of the drop along the channel).
+  // 20 spacings across (ROWS=10 or 40 in the environment reruns the convergence study). The pressure
+  // gradient, averaged over t = 6-10 s (the channel's sound rings at about 5 % in it): -1.7, +0.36,
+  // +0.40 % from the analytic value at 10, 20, 40 rows; the 1 % bound at 20 rows is three times
+  // the 20-row error and half the 10-row one. The profile at t = 10 s: 1.6, 0.37, 0.30 % of U.
+  const int rows = std::getenv("ROWS") ? std::atoi(std::getenv("ROWS")) : 20;
   FluidParameters p = Channel{}.parameters();
   p.dx0 = 0.1 / rows;
   p.c = 20 * Channel::U;  // the pressure drop 8 mu U L / H^2 = 16 Pa is then 0.4 % of rho0 c^2
@@ -231,20 +232,50 @@ TEST_CASE("open boundaries: plane Poiseuille flow from a parabolic inflow keeps 
     m.p_mid = sp / count + m.gradient * (0.5 * L - sx / count);
     return m;
   };
+  // The pressure at mid-channel rings with the channel's acoustic modes (about 1 % of the drop);
+  // the drift is the slope of a least-squares line through it, sampled every 0.1 s from t = 6 s to
+  // 10 s, over those 4 s.
+  double st = 0, sp = 0, stt = 0, stp = 0, samples = 0, p_low = 1e300, p_high = -1e300, gradient = 0;
   sim.run_until(6);
-  const Measure early = measure();
-  sim.run_until(10);
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 6 + 0.1 * k;
+    sim.run_until(t);
+    const Measure m = measure();
+    const double pm = m.p_mid;
+    gradient += m.gradient / 41;
+    st += t, sp += pm, stt += t * t, stp += t * pm, samples += 1;
+    p_low = std::min(p_low, pm), p_high = std::max(p_high, pm);
+  }
+  const double drift = 4 * (samples * stp - st * sp) / (samples * stt - st * st);
   const Measure late = measure();
-  INFO("t = 6 s: |u - u_a|/U " << early.worst_u << ", dp/dx " << early.gradient << " Pa/m, p(L/2) " << early.p_mid
-                               << " Pa; t = 10 s: " << late.worst_u << ", |v|/U " << late.worst_v << ", "
-                               << late.gradient << " Pa/m, " << late.p_mid << " Pa; analytic " << dpdx << " Pa/m, "
-                               << -dpdx * 0.5 * L << " Pa");
-  std::printf("poiseuille: |u-u_a|/U %.2e, |v|/U %.2e, dp/dx %.3f Pa/m (analytic %.3f), p(L/2) %.4f -> %.4f Pa\n",
-              late.worst_u, late.worst_v, late.gradient, dpdx, early.p_mid, late.p_mid);
+  INFO("t = 10 s: |u - u_a|/U " << late.worst_u << ", |v|/U " << late.worst_v << ", dp/dx " << late.gradient
+                                << " Pa/m, averaged over t = 6-10 s " << gradient << " (analytic " << dpdx << "); p(L/2) from t = 6 to 10 s: " << p_low << " .. "
+                                << p_high << " Pa, drift " << drift << " Pa (analytic level " << -dpdx * 0.5 * L
+                                << " Pa)");
+  std::printf("poiseuille: |u-u_a|/U %.2e, |v|/U %.2e, dp/dx %.3f Pa/m, averaged over t = 6-10 s %.3f (analytic "
+              "%.3f), p(L/2) %.4f .. %.4f Pa, drift %.4f Pa over 4 s\n",
+              late.worst_u, late.worst_v, late.gradient, gradient, dpdx, p_low, p_high, drift);
   CHECK(late.worst_u <= 0.01);
   CHECK(late.worst_v <= 0.01);
-  CHECK(late.gradient == Approx(dpdx).epsilon(0.05));
-  CHECK(std::abs(late.p_mid - early.p_mid) <= 0.01 * std::abs(dpdx) * L);
+  CHECK(gradient == Approx(dpdx).epsilon(0.01));
+  // The inflow buffer keeps its lattice rows (docs/method.md §15.3): near the walls, where the
+  // inflow is slow, entered particles drift across the rows and some come back before their
+  // replacement is made; replacements and returners alike are put on their own row.
+  {
+    const auto& s = sim.store();
+    const auto y = s[sim.core_fields().y];
+    const auto zone = s[sim.zone_field()];
+    int inflow = 0, off_row = 0;
+    for (int32_t i = 0; i < s.size(); ++i) {
+      if (zone[i] != uint8_t(Simulation::Zone::inflow)) continue;
+      ++inflow;
+      off_row += y[i] != (std::round(y[i] / dx0 - 0.5) + 0.5) * dx0;
+    }
+    INFO(off_row << " of " << inflow << " inflow buffer particles off the lattice rows");
+    CHECK(inflow > 0);
+    CHECK(off_row == 0);
+  }
+  CHECK(std::abs(drift) <= 0.01 * std::abs(dpdx) * L);
 }
 
 TEST_CASE("open boundaries: 1 and 2 threads give the same bits, and a resumed run continues bit-exactly", "[open]") {
