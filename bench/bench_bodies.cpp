@@ -1,6 +1,7 @@
 // The cost of many bodies: a whole step of scenarios/sedimentation_box/case.json (100 bodies of
 // four shapes, 2.3e4 particles) against the same box with only its first body (the lattice fills
-// where the others were, so the particle count is within 1 %), direct and ib, in nanoseconds per
+// where the others were: with ib the particle count is the same, with the direct method, which
+// leaves the fluid out of the bodies, 22 % larger), direct and ib, in nanoseconds per
 // particle-step. What the bodies add per step is their surface passes (boundary pressure or the IB
 // markers), the rigid-body update and the contact broad and narrow phases; the ratio of the two
 // ns_per_particle_step figures is the measure (compare within one run: the machine drifts).

@@ -33,7 +33,9 @@ class BodyShape {
   [[nodiscard]] virtual double perimeter() const = 0;             // [m]
   // Signed distance from the surface: negative inside.
   [[nodiscard]] virtual double signed_distance(Vec2 local) const = 0;
-  [[nodiscard]] bool contains(Vec2 local) const { return signed_distance(local) < 0; }
+  // Whether the point lies strictly inside: signed_distance(local) < 0, by a cheaper test where the
+  // shape has one (an ellipse's quadratic form, a polygon's half-planes) instead of the nearest point.
+  [[nodiscard]] virtual bool contains(Vec2 local) const { return signed_distance(local) < 0; }
   [[nodiscard]] virtual SurfacePoint closest_point(Vec2 local) const = 0;
   // The point of the shape farthest along `direction` (any length but zero), and how far along
   // the unit `direction` it lies (exact: a circle's radius, not a product of rounded components).

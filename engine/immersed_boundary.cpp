@@ -156,13 +156,13 @@ void ImmersedBoundary::build(const NeighbourSearch& search, std::span<const doub
   inside_rx_.clear();
   inside_ry_.clear();
   for (const auto& b : bodies) {
-    const double reach = b.shape->bounding_radius();
-    for (int32_t i = 0; i < n; ++i) {
+    candidates_.clear();
+    search.particles_in_disc(b.state.position.x, b.state.position.y, b.shape->bounding_radius(), x, y, candidates_);
+    for (const int32_t i : candidates_) {
       if (kind[std::size_t(i)] != static_cast<uint8_t>(ParticleKind::fluid)) continue;
       double dx = x[std::size_t(i)] - b.state.position.x, dy = y[std::size_t(i)] - b.state.position.y;
       box.minimum_image(dx, dy);
-      if (std::abs(dx) > reach || std::abs(dy) > reach) continue;
-      if (b.shape->signed_distance(rotate({dx, dy}, -b.state.angle)) < 0) {
+      if (b.shape->contains(rotate({dx, dy}, -b.state.angle))) {
         inside_.push_back(i);
         inside_rx_.push_back(dx);
         inside_ry_.push_back(dy);

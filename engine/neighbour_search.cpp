@@ -410,6 +410,40 @@ void NeighbourSearch::particles_near(double px, double py, double within, std::s
   }
 }
 
+void NeighbourSearch::particles_in_disc(double px, double py, double within, std::span<const double> x,
+                                        std::span<const double> y, std::vector<int32_t>& out) const {
+  const std::size_t first = out.size();
+  const double reach = within + radius_, r2max = within * within;
+  // Cell columns (rows) lo..hi covering [p - reach, p + reach]: wrapped in a periodic direction
+  // (every cell once when the range is a period or more), clamped to the edge cells in an open one
+  // (which hold the particles beyond the box).
+  const auto cells = [&](double p, double edge, double inv, int32_t n, bool periodic) {
+    int64_t lo = int64_t(std::floor((p - reach - edge) * inv)), hi = int64_t(std::floor((p + reach - edge) * inv));
+    if (periodic) {
+      if (hi - lo + 1 >= n) lo = 0, hi = n - 1;
+    } else {
+      lo = std::clamp<int64_t>(lo, 0, n - 1);
+      hi = std::clamp<int64_t>(hi, 0, n - 1);
+    }
+    return std::pair<int64_t, int64_t>{lo, hi};
+  };
+  const auto wrap = [](int64_t c, int32_t n) { return int32_t(((c % n) + n) % n); };
+  const auto [x_lo, x_hi] = cells(px, domain_.x_min, inv_cell_x_, nx_, domain_.periodic_x);
+  const auto [y_lo, y_hi] = cells(py, domain_.y_min, inv_cell_y_, ny_, domain_.periodic_y);
+  for (int64_t cy = y_lo; cy <= y_hi; ++cy) {
+    for (int64_t cx = x_lo; cx <= x_hi; ++cx) {
+      const int32_t c = rank_of_cell_[std::size_t(int64_t(wrap(cy, ny_)) * nx_ + wrap(cx, nx_))];
+      for (int32_t slot = cell_begin_[std::size_t(c)]; slot < cell_begin_[std::size_t(c) + 1]; ++slot) {
+        const int32_t j = order_[std::size_t(slot)];
+        double dx = px - x[std::size_t(j)], dy = py - y[std::size_t(j)];
+        box_.minimum_image(dx, dy);
+        if (dx * dx + dy * dy <= r2max) out.push_back(j);
+      }
+    }
+  }
+  std::sort(out.begin() + std::ptrdiff_t(first), out.end());
+}
+
 kernels::NeighbourBlocksView NeighbourSearch::blocks() const {
   return kernels::NeighbourBlocksView{std::span<const int64_t>(block_begin_),
                                       std::span<const int32_t>(neighbour_.data(), neighbour_.size()), n_particles_};

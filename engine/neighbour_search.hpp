@@ -51,6 +51,12 @@ class NeighbourSearch {
   // `within` must not exceed radius(): the cells then still hold every such particle.
   void particles_near(double px, double py, double within, std::span<const double> x, std::span<const double> y,
                       std::vector<int32_t>& out) const;
+  // After build(): appends to `out`, in increasing index order, every particle j with
+  // |p - r_j| <= `within` (minimum image), for any `within` (a body's bounding circle), from the
+  // cells that cover the disc grown by the search radius (more than the skin the particles may
+  // have moved since the build).
+  void particles_in_disc(double px, double py, double within, std::span<const double> x, std::span<const double> y,
+                         std::vector<int32_t>& out) const;
   [[nodiscard]] kernels::PeriodicBox periodic_box() const { return box_; }
   [[nodiscard]] double radius() const { return radius_; }
   [[nodiscard]] int32_t cells_x() const { return nx_; }

@@ -197,6 +197,11 @@ SurfacePoint Ellipse::closest_point(Vec2 local) const {
 
 double Ellipse::signed_distance(Vec2 local) const { return closest_point(local).signed_distance; }
 
+// The sign closest_point gives, without the nearest point.
+bool Ellipse::contains(Vec2 local) const {
+  return (local.x / a_) * (local.x / a_) + (local.y / b_) * (local.y / b_) - 1 < 0;
+}
+
 Vec2 Ellipse::support(Vec2 d) const {
   const double scale = std::hypot(a_ * d.x, b_ * d.y);
   return scale > 0 ? Vec2{a_ * a_ * d.x / scale, b_ * b_ * d.y / scale} : Vec2{0, b_};
@@ -315,6 +320,16 @@ SurfacePoint ConvexPolygon::closest_point(Vec2 p) const {
 }
 
 double ConvexPolygon::signed_distance(Vec2 local) const { return closest_point(local).signed_distance; }
+
+// Strictly inside every edge's line (on a line, closest_point's distance is zero, not negative).
+bool ConvexPolygon::contains(Vec2 p) const {
+  const std::size_t n = vertices_.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 a = vertices_[k], b = vertices_[(k + 1) % n];
+    if (!(dot(p - a, unit({b.y - a.y, a.x - b.x})) < 0)) return false;
+  }
+  return true;
+}
 
 Vec2 ConvexPolygon::support(Vec2 d) const {
   return *std::max_element(vertices_.begin(), vertices_.end(),

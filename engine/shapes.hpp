@@ -39,6 +39,7 @@ class Ellipse final : public BodyShape {
   [[nodiscard]] double polar_moment_of_area() const override;
   [[nodiscard]] double perimeter() const override { return perimeter_; }
   [[nodiscard]] double signed_distance(Vec2 local) const override;
+  [[nodiscard]] bool contains(Vec2 local) const override;
   [[nodiscard]] SurfacePoint closest_point(Vec2 local) const override;
   [[nodiscard]] Vec2 support(Vec2 direction) const override;
   // N = round(perimeter / spacing) points (at least 8) equally spaced in arc length, the first at
@@ -65,6 +66,7 @@ class ConvexPolygon final : public BodyShape {
   [[nodiscard]] double polar_moment_of_area() const override { return polar_moment_; }
   [[nodiscard]] double perimeter() const override;
   [[nodiscard]] double signed_distance(Vec2 local) const override;
+  [[nodiscard]] bool contains(Vec2 local) const override;
   [[nodiscard]] SurfacePoint closest_point(Vec2 local) const override;
   [[nodiscard]] Vec2 support(Vec2 direction) const override;
   // Each side in round(length / spacing) equal intervals (at least 1), the vertices included; a

@@ -340,6 +340,52 @@ TEST_CASE("neighbour search returns exactly the brute-force pairs", "[foundation
   REQUIRE(search.min_pair_distance() == min_distance);
 }
 
+TEST_CASE("particles in a disc of any radius: the brute-force set, by index, after the particles moved",
+          "[foundation][neighbours]") {
+  // The immersed boundary's inside test asks for every particle within a body's bounding circle,
+  // many search radii wide. Discs from a fraction of a cell to wider than the box, centred inside,
+  // at the edge and outside the box; positions moved by up to half the skin (a quarter of the
+  // radius here) after the build; every periodic combination.
+  const auto periodic = GENERATE(std::make_pair(false, false), std::make_pair(true, false),
+                                 std::make_pair(false, true), std::make_pair(true, true));
+  const auto layout = GENERATE(Layout::random, Layout::clustered);
+  const int32_t n = 5000;
+  const double lx = 1.0, ly = 0.6, radius = 0.03;
+  Cloud c;
+  fill_cloud(c, n, lx, ly, layout, 99u + uint32_t(layout));
+  const SearchDomain domain{0.0, lx, 0.0, ly, periodic.first, periodic.second};
+  NeighbourSearch search(domain, radius);
+  search.sort_and_build(c.store, c.f.x, c.f.y);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> pm(-1.0, 1.0), u01(0.0, 1.0);
+  auto x = c.store[c.f.x], y = c.store[c.f.y];
+  for (int32_t i = 0; i < n; ++i) {
+    x[i] += 0.25 * radius * pm(rng) / std::sqrt(2.0);
+    y[i] += 0.25 * radius * pm(rng) / std::sqrt(2.0);
+  }
+  const auto box = search.periodic_box();
+  std::vector<int32_t> found;
+  int64_t total = 0;
+  for (int q = 0; q < 200; ++q) {
+    const double within = (q % 5 == 0 ? 0.5 : q % 5 == 1 ? 2.0 : q % 5 == 2 ? 7.0 : q % 5 == 3 ? 20.0 : 40.0) * radius;
+    const double px = -0.2 + 1.4 * u01(rng) * lx, py = -0.2 + 1.4 * u01(rng) * ly;
+    found.clear();
+    found.push_back(-7);  // what the call finds is appended
+    search.particles_in_disc(px, py, within, x, y, found);
+    std::vector<int32_t> expected{-7};
+    for (int32_t j = 0; j < n; ++j) {
+      double dx = px - x[j], dy = py - y[j];
+      box.minimum_image(dx, dy);
+      if (dx * dx + dy * dy <= within * within) expected.push_back(j);
+    }
+    INFO("query " << q << " at (" << px << ", " << py << "), within " << within << ", periodic " << periodic.first
+                  << periodic.second);
+    REQUIRE(found == expected);
+    total += int64_t(expected.size()) - 1;
+  }
+  REQUIRE(total > 20000);  // the discs hold particles: the comparison is not of empty sets
+}
+
 TEST_CASE("neighbour search refuses a periodic box narrower than two radii", "[foundation][neighbours]") {
   REQUIRE_THROWS_WITH(NeighbourSearch(SearchDomain{0, 1.9, 0, 10, true, false}, 1.0),
                       Catch::Contains("periodic length in x 1.9"));

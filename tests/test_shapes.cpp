@@ -119,6 +119,7 @@ void check_against_brute_force(const BodyShape& shape, const Boundary& brute, do
     REQUIRE(std::abs(std::abs(got.signed_distance) - best) <= ds);
     if (best > 2 * ds) REQUIRE((got.signed_distance < 0) == inside);
     REQUIRE(std::abs(shape.signed_distance(p) - got.signed_distance) <= 1e-12 * r);
+    REQUIRE(shape.contains(p) == (got.signed_distance < 0));  // the cheap test, the same answer
     REQUIRE(norm(got.point - brute.points[nearest]) <= 2 * ds + 1e-9 * r);
     REQUIRE(std::abs(norm(p - got.point) - std::abs(got.signed_distance)) <= 1e-12 * r);
     // The normal: outside, the gradient of the distance, the direction from the nearest boundary
@@ -149,6 +150,11 @@ void check_surface(const BodyShape& shape, double spacing) {
     CHECK(std::abs(gap - spacing) <= 0.1 * spacing);
     CHECK(std::abs(shape.signed_distance(s.points[k])) <= 1e-12 * shape.bounding_radius());
     CHECK(std::abs(norm(s.normals[k]) - 1) < 1e-12);
+    // Just inside and just outside: the cheap inside test agrees with the sign of the distance.
+    for (const double off : {-1e-6, -1e-9, 1e-9, 1e-6}) {
+      const Vec2 q = s.points[k] + (off * shape.bounding_radius()) * s.normals[k];
+      CHECK(shape.contains(q) == (shape.signed_distance(q) < 0));
+    }
     n_ds += s.arc_lengths[k] * s.normals[k];
     torque += s.arc_lengths[k] * cross(s.points[k], s.normals[k]);
     length += s.arc_lengths[k];
