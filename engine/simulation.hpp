@@ -310,6 +310,7 @@ class Simulation {
   int32_t next_id_ = 0;             // the id the next particle gets (ids are never reused)
   std::vector<int32_t> near_scratch_;  // open boundaries: the fluid near a mirror point
   std::vector<uint8_t> keep_scratch_;  // open boundaries: the particles kept at an exchange
+  aligned_vector<double> buffer_flag_;  // open boundaries: 1 for a buffer particle, for eq. 29's dx_min
   double fluid_volume_target_ = 0;  // sum m/rho of the fluid at the first step (0: not yet taken)
   double time_ = 0;
   double dt_ = 0;

@@ -76,6 +76,21 @@ void Simulation::compute_time_step(bool lists_just_built) {
   // measures it when it has just run at these positions (its pairs reach support + skin, so
   // one beyond the support means there is none inside); otherwise a pass over the lists does
   // (in step(), the predictor's first pair pass instead: pass_renormalised_velocity_derivatives).
+  if (!open_boundaries_.empty()) {  // without the pairs of two buffer particles (docs/method.md §15.2)
+    const int32_t n = store_.size(), padded = store_.padded_size();
+    const auto zone = store_[zone_];
+    buffer_flag_.assign(std::size_t(padded), 0.0);
+    for (int32_t i = 0; i < n; ++i) buffer_flag_[std::size_t(i)] = in_open_fluid(zone[i]) ? 0.0 : 1.0;
+    const auto nb = search_.blocks();
+    const auto box = search_.periodic_box();
+    const auto x = store_[core_.x], y = store_[core_.y];
+    const std::span<const double> excluded(buffer_flag_.data(), buffer_flag_.size());
+    const double r2 = min_over_block_ranges(nb.n_blocks(), [&](kernels::BlockRange range) {
+      return kernels::min_pair_distance_squared_excluding(nb, box, x, y, excluded, kernel_.h, range);
+    });
+    set_time_step(std::sqrt(r2), max_speed_squared());
+    return;
+  }
   if (lists_just_built) {
     const double dmin = search_.min_pair_distance();
     set_time_step(dmin < kernel_.h ? dmin : std::numeric_limits<double>::infinity(), max_speed_squared());
@@ -290,8 +305,8 @@ void Simulation::step() {
   // prepare_step(), except that with the lists reused dt is set in the predictor's first pair
   // pass (the same dx_min, one pass over the lists fewer).
   const bool built_here = prepare_lists();
-  if (built_here) {
-    compute_time_step(true);
+  if (built_here || !open_boundaries_.empty()) {
+    compute_time_step(built_here);
   } else {
     pending_vmax2_ = max_speed_squared();  // now: the boundary kinematics change the velocities
     dt_pending_ = true;

@@ -35,4 +35,31 @@ double min_pair_distance_squared(const NeighbourBlocksView& nb, const PeriodicBo
   return lanes_min(smallest);
 }
 
+double min_pair_distance_squared_excluding(const NeighbourBlocksView& nb, const PeriodicBox& box,
+                                           std::span<const double> x, std::span<const double> y,
+                                           std::span<const double> excluded, double below, BlockRange range) {
+  const double limit = below * below;
+  batch_d smallest(std::numeric_limits<double>::infinity());
+  for (int32_t b = range.begin; b < range.end; ++b) {
+    const int64_t rows = nb.rows(b);
+    for (int lane0 = 0; lane0 < block_lanes; lane0 += int(simd_width)) {
+      const int32_t i0 = b * block_lanes + lane0;
+      const batch_d xi = batch_d::load_unaligned(x.data() + i0);
+      const batch_d yi = batch_d::load_unaligned(y.data() + i0);
+      const batch_d ei = batch_d::load_unaligned(excluded.data() + i0);
+      for (int64_t k = 0; k < rows; ++k) {
+        const int32_t* row = nb.row(b, k) + lane0;
+        const detail::BatchIndex j{row};
+        batch_d dx = xi - j(x.data());
+        batch_d dy = yi - j(y.data());
+        box.minimum_image(dx, dy);
+        const batch_d r2 = dx * dx + dy * dy;
+        const batch_bool_d counted = lanes_not_equal(row, i0) & (ei + j(excluded.data()) < batch_d(1.5));
+        smallest = xsimd::select(counted & (r2 < batch_d(limit)), xsimd::min(smallest, r2), smallest);
+      }
+    }
+  }
+  return lanes_min(smallest);
+}
+
 }  // namespace ibsph::kernels

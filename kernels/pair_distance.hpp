@@ -17,4 +17,12 @@ namespace ibsph::kernels {
                                                std::span<const double> x, std::span<const double> y,
                                                double below, BlockRange range);
 
+// The same over the pairs of which at least one particle has excluded = 0 (excluded is 0 or 1 per
+// particle, padded like x): with open boundaries, two buffer particles, whose state is prescribed
+// rather than integrated, do not set eq. 29's step.
+[[nodiscard]] double min_pair_distance_squared_excluding(const NeighbourBlocksView& blocks, const PeriodicBox& box,
+                                                         std::span<const double> x, std::span<const double> y,
+                                                         std::span<const double> excluded, double below,
+                                                         BlockRange range);
+
 }  // namespace ibsph::kernels

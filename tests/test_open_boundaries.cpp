@@ -172,9 +172,9 @@ TEST_CASE("open boundaries: plane Poiseuille flow from a parabolic inflow keeps 
   // slope of the pressure at the channel's middle from t = 6 s to 10 s, 4 viscous times
   // H^2 / (pi^2 nu) after the ramp, moves it by less than 1 % of the drop along the channel).
   // 20 spacings across (ROWS=10 or 40 in the environment reruns the convergence study). The pressure
-  // gradient, averaged over t = 6-10 s (the channel's sound rings at about 5 % in it): -1.7, +0.36,
-  // +0.40 % from the analytic value at 10, 20, 40 rows; the 1 % bound at 20 rows is three times
-  // the 20-row error and half the 10-row one. The profile at t = 10 s: 1.6, 0.37, 0.30 % of U.
+  // gradient, averaged over t = 6-10 s (the channel's sound rings at about 5 % in it): -1.9, +0.44,
+  // +0.40 % from the analytic value at 10, 20, 40 rows; the 1 % bound at 20 rows is twice the
+  // 20-row error and half the 10-row one. The profile at t = 10 s: 1.0, 0.32, 0.29 % of U.
   const int rows = std::getenv("ROWS") ? std::atoi(std::getenv("ROWS")) : 20;
   FluidParameters p = Channel{}.parameters();
   p.dx0 = 0.1 / rows;

@@ -790,6 +790,37 @@ TEST_CASE("operators: SIMD and scalar loops agree on 1e5 particles", "[operators
       CHECK(min_r2 == Approx(pass_r2).epsilon(1e-15));  // scalar vs SIMD: FMA contraction, one rounding
     }
   }
+  // dx_min without the pairs of two excluded particles (open boundaries' buffers): nothing
+  // excluded gives the plain pass's value; a random half excluded gives the minimum over the
+  // listed pairs with at least one particle kept, found by a scalar loop over the lists.
+  {
+    const int32_t padded_n = ctx.blocks.n_blocks() * block_lanes;
+    std::vector<double> none(std::size_t(padded_n), 0.0), half(std::size_t(padded_n), 0.0);
+    std::mt19937_64 pick(3);
+    for (int32_t i = 0; i < n; ++i) half[std::size_t(i)] = double(pick() % 2);
+    const double plain = min_pair_distance_squared(ctx.blocks, ctx.box, ctx.x, ctx.y, ctx.kernel.h, all);
+    CHECK(min_pair_distance_squared_excluding(ctx.blocks, ctx.box, ctx.x, ctx.y, none, ctx.kernel.h, all) == plain);
+    double expected = std::numeric_limits<double>::infinity(), excluded_only = expected;
+    for (int32_t b = 0; b < ctx.blocks.n_blocks(); ++b)
+      for (int64_t r = 0; r < ctx.blocks.rows(b); ++r)
+        for (int l = 0; l < block_lanes; ++l) {
+          const int32_t i = b * block_lanes + l, j = ctx.blocks.row(b, r)[l];
+          if (i >= n || j == i) continue;
+          double dx = ctx.x[std::size_t(i)] - ctx.x[std::size_t(j)], dy = ctx.y[std::size_t(i)] - ctx.y[std::size_t(j)];
+          ctx.box.minimum_image(dx, dy);
+          const double r2 = dx * dx + dy * dy;
+          if (!(r2 < ctx.kernel.h * ctx.kernel.h)) continue;
+          if (half[std::size_t(i)] + half[std::size_t(j)] < 1.5) {
+            expected = std::min(expected, r2);
+          } else {
+            excluded_only = std::min(excluded_only, r2);
+          }
+        }
+    const double got = min_pair_distance_squared_excluding(ctx.blocks, ctx.box, ctx.x, ctx.y, half, ctx.kernel.h, all);
+    INFO("kept pairs' min r^2 " << expected << ", excluded pairs' " << excluded_only << ", all " << plain);
+    CHECK(got == Approx(expected).epsilon(1e-15));
+    CHECK(std::min(got, excluded_only) == Approx(plain).epsilon(1e-15));
+  }
   CHECK(differing == 0);
 }
 
