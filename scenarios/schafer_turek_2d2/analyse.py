@@ -5,9 +5,13 @@ Usage: analyse.py RUN_DIR [RUN_DIR ...] [--check] [--window S] [--no-figures]
 
 For each run of case.json, over the last S seconds (default 3): c_D = 2 F_x / (rho U^2 D) and
 c_L = 2 F_y / (rho U^2 D) from bodies.npy (U = 2/3 of the inflow's centre-line speed, D the
-diameter); their largest values; the lift's frequency f from the times of its upward zero
-crossings (interpolated linearly between records; f = crossings - 1 over the time they span), and
-St = D f / U. Reference: scenarios/schafer_turek_2d1/reference_schafer_turek_1996.csv (Schafer & Turek 1996:
+diameter), low-passed at half the channel's lowest transverse acoustic frequency, c / (4 H) (the
+weakly compressible fluid's sound rings between the walls at c / (2 H) = 18 Hz and its odd
+multiples, with lift amplitudes of 0.2 at D = 10 dx0; the incompressible flow of the reference has
+no such modes; the street's lift at 3 Hz and drag at 6 Hz pass); their largest values; the lift's
+frequency f from the times of its upward zero crossings (interpolated linearly between records;
+f = crossings - 1 over the time they span), and St = D f / U. The unfiltered maxima are printed
+beside. Reference: scenarios/schafer_turek_2d1/reference_schafer_turek_1996.csv (Schafer & Turek 1996:
 the interval of the published results).
 
 --check (the open-boundary issue's bounds): St within 3 % of 0.300, c_D,max within 3 % of 3.23,
@@ -26,6 +30,19 @@ from results import Checker, analysis_parser, force_coefficients, load_runs, plo
 REFERENCE = {"St": 0.300, "cD_max": 3.23, "cL_max": 1.00}  # Schafer & Turek 1996, the middle of each interval
 
 
+def lowpass(t, y, f_cut):
+    """y resampled on a uniform grid over t, its spectrum above f_cut removed (a cosine taper from
+    0.8 f_cut), back on t. Mirrored before the transform, so that the ends do not wrap into each other."""
+    grid = np.linspace(t[0], t[-1], len(t))
+    u = np.interp(grid, t, y)
+    mirrored = np.concatenate([u, u[::-1]])
+    f = np.fft.rfftfreq(len(mirrored), grid[1] - grid[0])
+    gain = np.clip((f_cut - f) / (0.2 * f_cut), 0, 1)
+    gain = 0.5 - 0.5 * np.cos(np.pi * gain)
+    filtered = np.fft.irfft(np.fft.rfft(mirrored) * gain, len(mirrored))[: len(u)]
+    return np.interp(t, grid, filtered)
+
+
 def upward_crossings(t, y):
     """Times where y crosses zero upwards, linear between samples."""
     i = np.nonzero((y[:-1] < 0) & (y[1:] >= 0))[0]
@@ -40,7 +57,14 @@ def main():
     curves = []
     runs = load_runs(args.runs)
     for run in runs:
-        t, cd, cl, speed, diameter = force_coefficients(run)
+        t, cd_raw, cl_raw, speed, diameter = force_coefficients(run)
+        height = run.length("y")
+        sound = float(run.case["fluid"]["sound_speed_m_s"])
+        f_cut = sound / (4 * height)
+        after = t >= 0.5 * t[-1]  # filtered from the street's onset on, so the ramp's rise does not ring into it
+        cd, cl = cd_raw.copy(), cl_raw.copy()
+        cd[after] = lowpass(t[after], cd_raw[after], f_cut)
+        cl[after] = lowpass(t[after], cl_raw[after], f_cut)
         w = t >= t[-1] - args.window
         crossings = upward_crossings(t[w], cl[w] - cl[w].mean())
         periods = len(crossings) - 1
@@ -51,6 +75,8 @@ def main():
               f"window t = {t[w][0]:.4g} to {t[-1]:.4g} s")
         print(f"  lift: {periods} periods, f = {f:.4f} Hz, St = {st:.4f} (reference {REFERENCE['St']}: "
               f"{100 * (st / REFERENCE['St'] - 1):+.2f} %)")
+        print(f"  low-passed at c / (4 H) = {f_cut:.3g} Hz (unfiltered: c_D,max {cd_raw[w].max():.4f}, "
+              f"c_L,max {cl_raw[w].max():.4f})")
         print(f"  c_D,max = {cd_max:.4f} (reference {REFERENCE['cD_max']}: {100 * (cd_max / REFERENCE['cD_max'] - 1):+.2f} %), "
               f"c_D mean {cd[w].mean():.4f}")
         print(f"  c_L,max = {cl_max:.4f} (reference {REFERENCE['cL_max']}: {100 * (cl_max / REFERENCE['cL_max'] - 1):+.2f} %), "
