@@ -4,9 +4,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/parallel.hpp"
+
 namespace ibsph {
 
 namespace {
+
+// Below this many markers (a few bodies) the markers' fluid search runs on one thread: a parallel
+// region costs a few microseconds, more than the search of a few hundred markers.
+constexpr std::size_t min_markers_per_parallel_search = 1024;
 
 // Arrays the block passes write are sized to whole blocks, and never empty (a pass may gather
 // index 0 of a padding lane).
@@ -90,21 +96,48 @@ void ImmersedBoundary::build(const NeighbourSearch& search, std::span<const doub
   }
   // Each marker's fluid particles from the cell grid; the rows are their union, by index.
   if (row_of_.size() != std::size_t(n)) row_of_.assign(std::size_t(n), -1);
-  lane_begin_.assign(1, 0);
-  entries_.clear();
-  row_fluid_.clear();
-  for (std::size_t k = 0; k < nm; ++k) {
-    candidates_.clear();
-    search.particles_near(mx_[k], my_[k], kernel.h, x, y, candidates_);  // the support, not the lists' skin
-    for (const int32_t j : candidates_) {
-      if (kind[std::size_t(j)] != static_cast<uint8_t>(ParticleKind::fluid)) continue;
-      entries_.push_back(j);
-      if (row_of_[std::size_t(j)] == -1) {
-        row_of_[std::size_t(j)] = -2;
-        row_fluid_.push_back(j);
+  // The markers' searches are independent: each thread takes a contiguous share of the markers and
+  // keeps its entries in marker order; the shares joined in thread order are the serial list.
+  const int threads = nm >= std::size_t(min_markers_per_parallel_search) ? max_threads() : 1;
+  thread_entries_.resize(std::size_t(std::max(threads, 1)));
+  lane_begin_.assign(nm + 1, 0);
+  int team = 1;
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    if (this_thread() == 0) team = region_threads();
+    const kernels::BlockRange share = this_threads_share(int32_t(nm));
+    auto& mine = thread_entries_[std::size_t(this_thread())];
+    mine.clear();
+    std::vector<int32_t> near;
+    for (int32_t k = share.begin; k < share.end; ++k) {
+      near.clear();
+      search.particles_near(mx_[std::size_t(k)], my_[std::size_t(k)], kernel.h, x, y, near);  // the support, not the skin
+      for (const int32_t j : near) {
+        if (kind[std::size_t(j)] == static_cast<uint8_t>(ParticleKind::fluid)) mine.push_back(j);
       }
+      lane_begin_[std::size_t(k) + 1] = int32_t(mine.size());  // this share's count so far
     }
-    lane_begin_.push_back(static_cast<int32_t>(entries_.size()));
+  }
+  entries_.clear();
+  {
+    // Shares in order: the per-share counts become offsets into the joined list.
+    int32_t offset = 0;
+    for (int t = 0; t < team; ++t) {  // the shares this_threads_share gave the team
+      const int32_t n_markers = int32_t(nm);
+      const int32_t chunk = (n_markers + team - 1) / team;
+      const int32_t begin = std::min(n_markers, t * chunk), end = std::min(n_markers, begin + chunk);
+      for (int32_t k = begin; k < end; ++k) lane_begin_[std::size_t(k) + 1] += offset;
+      const auto& part = thread_entries_[std::size_t(t)];
+      entries_.insert(entries_.end(), part.begin(), part.end());
+      offset += int32_t(part.size());
+    }
+  }
+  row_fluid_.clear();
+  for (const int32_t j : entries_) {
+    if (row_of_[std::size_t(j)] == -1) {
+      row_of_[std::size_t(j)] = -2;
+      row_fluid_.push_back(j);
+    }
   }
   std::sort(row_fluid_.begin(), row_fluid_.end());
   const auto nr = row_fluid_.size();

@@ -142,6 +142,7 @@ class ImmersedBoundary {
   std::vector<double> inside_rx_, inside_ry_;
   // Build scratch.
   std::vector<int32_t> row_of_, candidates_, lane_begin_, entries_, fill_, source_entry_;
+  std::vector<std::vector<int32_t>> thread_entries_;  // build(): each thread's share of the marker search
 };
 
 }  // namespace ibsph
