@@ -13,6 +13,17 @@ namespace {
 
 std::string binary(const char* path) { return quoted(std::string(path)); }
 
+// A numpy_check body: the closed box's mean density (fluid.npy of the run in `out`) within 1e-5 of
+// rho0 = 1000 kg/m^3 over the whole run.
+std::string mean_density_held(const fs::path& out) {
+  return "out = '" + out.string() + "'\n" + R"(
+f = np.load(out + '/fluid.npy')
+drift = np.abs(f['mean_density'] / 1000 - 1).max()
+print('max |mean rho / rho0 - 1| = %.2e over %d records to t = %.3f s' % (drift, len(f), f['t'][-1]))
+expect(drift < 1e-5, 'mean density within 1e-5 of rho0')
+)";
+}
+
 }  // namespace
 
 TEST_CASE("regression: falling cylinder, direct, dx0 = 2.5e-4 m, v(t) within 3 % of Glowinski at t = 0.1, 0.2, 0.3 s",
@@ -38,12 +49,7 @@ TEST_CASE("regression: falling cylinder, direct, dx0 = 2.5e-4 m, v(t) within 3 %
   // up to the spread of rho about it: measured 4.1e-7 over this run, 3.9e-7 over the paper's 0.8 s
   // at 1e-4 m (docs/validation.md §6.1). 1e-5 is the cavity test's bound (tests/test_fluid_volume.cpp);
   // without the hold the cavity drifts by 1.5e-2 in 5 s.
-  CHECK(numpy_check(dir, "out = '" + out.string() + "'\n" + R"(
-f = np.load(out + '/fluid.npy')
-drift = np.abs(f['mean_density'] / 1000 - 1).max()
-print('max |mean rho / rho0 - 1| = %.2e over %d records to t = %.3f s' % (drift, len(f), f['t'][-1]))
-expect(drift < 1e-5, 'mean density within 1e-5 of rho0')
-)"));
+  CHECK(numpy_check(dir, mean_density_held(out)));
 }
 
 TEST_CASE("regression: Couette migration, direct, dx0 = 2.5e-4 m, y(t) within 0.003 H of Feng up to t = 3 s",
@@ -101,9 +107,6 @@ expect(np.all(np.abs(gap - g_star) < 0.01), 'gap within 0.01 dx0 of g*')
 expect(np.all(np.abs(rest['vy']) < 1e-3), 'at rest: |vy| < 1e-3 m/s')
 expect(np.all(np.abs(rest['fy']) < 0.05 * W), 'no fluid force at rest: |fy| < 0.05 W')
 expect(np.all((b['y'] - R) / dx > 0.5), 'kept off the wall row')
-f = np.load(out + '/fluid.npy')
-drift = np.abs(f['mean_density'] / 1000 - 1).max()
-print('landing: max |mean rho / rho0 - 1| = %.2e' % drift)
-expect(drift < 1e-5, 'the landing holds the mean density within 1e-5 of rho0 (as the fall above)')
 )"));
+  CHECK(numpy_check(dir, mean_density_held(out)));  // the landing holds it as the fall does
 }

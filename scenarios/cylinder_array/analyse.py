@@ -67,7 +67,8 @@ def main():
         # What the body carries in the steady state: the body force on the fluid particles. With
         # the direct method those fill the cell outside the body; with the immersed boundary the
         # fluid fills the body too, and the forcing holds that fluid against g as well.
-        carried_area = area_cell - area_body if run.method == "direct" else area_cell
+        fluid_fills_body = run.method != "direct"
+        carried_area = area_cell if fluid_fills_body else area_cell - area_body
         expected = rho0 * g * carried_area
         b = run.bodies
         f = run.fluid
@@ -81,11 +82,11 @@ def main():
         # pressure's push G A_body on the solid. A body force g on the fluid drives the same
         # velocity field with G = rho0 g; the direct method's force is the disturbance's alone,
         # the immersed boundary's already holds rho0 g A_body (the fluid inside the body).
-        force_sa = drag + (rho0 * g * area_body if run.method == "direct" else 0.0)
+        force_sa = drag + rho0 * g * (area_cell - carried_area)
         k = force_sa / (mu * U)
         print(f"{run.dir}: {run.label}, phi = {phi:.4f}, Re = U 2a / nu = {U * 2 * radius / nu:.3g}")
         print(f"  drag over the last tenth {drag:.5g} N/m against rho0 g A = {expected:.5g} N/m "
-              f"(A = {'L^2 - A_body' if run.method == 'direct' else 'L^2'}): "
+              f"(A = {'L^2' if fluid_fills_body else 'L^2 - A_body'}): "
               f"ratio {balance:.4f} (lift {float(np.mean(b['fy'][late])):+.2e} N/m)")
         print(f"  mean velocity over the cell U = {U:.5g} m/s; F / (mu U) = {k:.4g}; Sangani & Acrivos 1982 at "
               f"phi = {phi:.4f}: {sangani_acrivos_series(phi):.4g} (series; Table 1 has "
