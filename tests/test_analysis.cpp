@@ -2,7 +2,8 @@
 // falling_cylinder run with --vtk, its figures, and --check passing on the run and failing on a
 // corrupted copy or on times the run does not reach; the Couette checks with their default
 // (acceptance) bounds on a run whose body record is replaced by the reference curve itself; the
-// oscillating cylinder's Morison fit on a force of Morison's form.
+// oscillating cylinder's Morison fit on a force of Morison's form; the falling cylinder's
+// convergence study on runs whose fall speed has a known order and limit.
 #include "support/shell_commands.hpp"
 
 using namespace ibsph::test_support;
@@ -214,5 +215,78 @@ TEST_CASE("analysis: oscillating_cylinder recovers the Morison coefficients of a
     INFO(r.out);
     CHECK(r.status == 1);
     CHECK_THAT(r.out, Catch::Contains("at least 4 whole periods needed, the run has 0"));
+  }
+}
+
+TEST_CASE("analysis: the falling cylinder's convergence study recovers the order and limit put into its runs",
+          "[analysis][scenario]") {
+  // A short coarse run gives a real run folder; copies of it get a fall speed of the form
+  // -v = -v_ref(t) (1 + bias + 0.02 (dx0 / 1e-4)^1.5 + 0.005 / c^2) on the reference's own times
+  // (plus a 1 ms grid) and their run.json the dx0 and c of a study. The three-grid procedure is exact
+  // for such data (three unknowns from three values), so the script must print order 1.50 over
+  // dx0, 2.00 over 1 / c, and the limit v_ref (1 + bias + 0.005 / c^2); --check passes with no bias
+  // and fails with a bias of 2 % (the extrapolated peak's bound is 1 %).
+  TempDir dir;
+  const fs::path out = dir / "run";
+  {
+    const Result r = run(quoted(std::string(IBSPH_FALLING_CYLINDER)) +
+                             " --dx 2.5e-4 --t-end 0.002 --quiet --threads 1 --out " + quoted(out),
+                         dir / "run.log");
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+  }
+  const std::string reference = std::string(IBSPH_SOURCE_DIR) + "/scenarios/falling_cylinder/reference_glowinski2001_v.csv";
+  const auto make_runs = [&](const std::string& prefix, double bias) {
+    std::string folders;
+    for (const auto& [dx, c] : std::vector<std::pair<double, double>>{{2.5e-4, 1}, {1.4e-4, 1}, {1e-4, 1}, {7e-5, 1},
+                                                                       {1.4e-4, 2}, {1.4e-4, 4}}) {
+      const fs::path run_dir = dir / (prefix + std::to_string(dx) + "_" + std::to_string(int(c)));
+      fs::copy(out, run_dir, fs::copy_options::recursive);
+      edit_with_numpy(dir, "import json\n"
+                           "d = " + quoted(run_dir) + "\n"
+                           "dx, c, bias = " + std::to_string(dx) + ", " + std::to_string(c) + ", " +
+                               std::to_string(bias) + "\n"
+                           "ref = np.loadtxt(" + quoted(reference) + ", delimiter=',', comments='#', skiprows=9)\n"
+                           "t = np.union1d(np.arange(0, 0.8005, 1e-3), ref[:, 0])\n"
+                           "b = np.load(d + '/bodies.npy')\n"
+                           "new = np.zeros(len(t), b.dtype)\n"
+                           "new['t'] = t\n"
+                           "new['vy'] = np.interp(t, ref[:, 0], ref[:, 1]) * (1 + bias + 0.02 * (dx / 1e-4) ** 1.5"
+                           " + 0.005 / c ** 2)\n"
+                           "np.save(d + '/bodies.npy', new)\n"
+                           "meta = json.load(open(d + '/run.json'))\n"
+                           "meta['case']['numerics']['dx0_m'] = dx\n"
+                           "meta['case']['fluid']['sound_speed_m_s'] = c\n"
+                           "json.dump(meta, open(d + '/run.json', 'w'))");
+      folders += " " + quoted(run_dir);
+    }
+    return folders;
+  };
+  const std::string convergence =
+      python() + " " + quoted(std::string(IBSPH_SOURCE_DIR) + "/scenarios/falling_cylinder/convergence.py");
+  {
+    const Result r = run(convergence + make_runs("exact_", 0.0) + " --check --png " + quoted(dir / "study_"),
+                         dir / "a.log");
+    INFO(r.out);
+    CHECK(r.status == 0);
+    // c = 1: the limit over dx0 is v_ref (1.005); the reference maximum is 0.0557538 m/s
+    CHECK_THAT(r.out, Catch::Contains("peak: extrapolated 0.05603, observed order 1.50"));
+    CHECK_THAT(r.out, Catch::Contains("against Glowinski +0.51%"));
+    CHECK_THAT(r.out, Catch::Contains("v(0.1 s): extrapolated 0.04297, observed order 1.50"));
+    CHECK_THAT(r.out, Catch::Contains("against the reference +0.50%"));
+    // over c at dx0 = 1.4e-4: the limit is v_ref (1 + 0.02 * 1.4^1.5)
+    CHECK_THAT(r.out, Catch::Contains("direct, dx0 = 0.00014 m: over the sound speed (extrapolated in 1 / c)"));
+    CHECK_THAT(r.out, Catch::Contains("observed order 2.00"));
+    CHECK_THAT(r.out, Catch::Contains("v(0.2 s): extrapolated 0.05398, observed order 2.00"));
+    CHECK_THAT(r.out, Catch::Contains("against the reference +3.31%"));  // 0.02 * 1.4^1.5 = 0.0331
+    CHECK_THAT(r.out, Catch::Contains("check: all 2 checks passed"));
+    CHECK(is_png(dir / "study_falling_convergence.png"));
+    CHECK(is_png(dir / "study_falling_deviation.png"));
+  }
+  {
+    const Result r = run(convergence + make_runs("biased_", 0.02) + " --check --no-figures", dir / "b.log");
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Catch::Contains("extrapolated peak 0.05715 m/s, +2.51% of 0.05575 (bound 1%)"));
   }
 }

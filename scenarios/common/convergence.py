@@ -1,0 +1,75 @@
+"""Observed order of convergence and Richardson extrapolation from three solutions.
+
+The three-grid procedure of Celik, Ghia, Roache, Freitas, Coleman & Raad (2008), "Procedure for
+estimation and reporting of uncertainty due to discretization in CFD applications", J. Fluids Eng.
+130, 078001: for solutions f1, f2, f3 on spacings h1 < h2 < h3 (ratios r21 = h2 / h1,
+r32 = h3 / h2, not necessarily equal), with e21 = f2 - f1, e32 = f3 - f2 and s = sign(e32 / e21),
+the observed order p solves
+
+    p = | ln |e32 / e21| + q(p) | / ln r21,   q(p) = ln((r21^p - s) / (r32^p - s)),
+
+by fixed-point iteration from q = 0; the extrapolated value is f_ext = (r21^p f1 - f2) / (r21^p - 1)
+and the fine-grid convergence index GCI21 = 1.25 |(f1 - f2) / f1| / (r21^p - 1). With s < 0 the
+convergence is oscillatory: the procedure still gives numbers, but they are not an extrapolation,
+and `Extrapolation.monotone` says so.
+
+The same functions serve any small parameter in place of h: for the weakly compressible sound-speed
+error, h = 1 / c (an error in Ma^2 shows as p = 2).
+"""
+import math
+
+
+class Extrapolation:
+    """The result of `three_grid`: order p, extrapolated value, GCI21 (relative), monotone flag."""
+
+    def __init__(self, order, value, gci, monotone, converged):
+        self.order = order
+        self.value = value
+        self.gci = gci
+        self.monotone = monotone
+        self.converged = converged
+
+    def text(self, fmt="{:.5g}"):
+        if not self.converged:
+            return "no observed order (the fixed point did not converge)"
+        kind = "" if self.monotone else ", oscillatory: not an extrapolation"
+        return f"extrapolated {fmt.format(self.value)}, observed order {self.order:.2f}, GCI {self.gci:.2%}{kind}"
+
+
+def three_grid(h, f, iterations=200, tolerance=1e-12):
+    """Celik et al. (2008) from three (h, f) pairs in any order; h must be distinct and positive."""
+    if len(h) != 3 or len(f) != 3:
+        raise ValueError("three_grid needs exactly three spacings and three values")
+    pairs = sorted(zip(h, f))
+    (h1, f1), (h2, f2), (h3, f3) = pairs
+    if not 0 < h1 < h2 < h3:
+        raise ValueError(f"spacings must be positive and distinct: {h1}, {h2}, {h3}")
+    r21, r32 = h2 / h1, h3 / h2
+    e21, e32 = f2 - f1, f3 - f2
+    if e21 == 0 or e32 == 0:
+        return Extrapolation(float("nan"), f1, 0.0, True, False)
+    s = 1.0 if e32 / e21 > 0 else -1.0
+    ratio = math.log(abs(e32 / e21))
+    p, converged = abs(ratio) / math.log(r21), False
+    for _ in range(iterations):
+        a, b = r21 ** p - s, r32 ** p - s
+        if a <= 0 or b <= 0:
+            break
+        new = abs(ratio + math.log(a / b)) / math.log(r21)
+        if abs(new - p) <= tolerance * max(1.0, new):
+            p, converged = new, True
+            break
+        p = new
+    if not converged or p == 0:
+        return Extrapolation(p, f1, float("nan"), s > 0, False)
+    rp = r21 ** p
+    value = (rp * f1 - f2) / (rp - 1)
+    gci = 1.25 * abs((f1 - f2) / f1) / (rp - 1) if f1 != 0 else float("nan")
+    return Extrapolation(p, value, gci, s > 0, True)
+
+
+def two_grid(h, f, order):
+    """Richardson's extrapolation from two (h, f) pairs with an assumed order."""
+    (h1, f1), (h2, f2) = sorted(zip(h, f))
+    rp = (h2 / h1) ** order
+    return (rp * f1 - f2) / (rp - 1)

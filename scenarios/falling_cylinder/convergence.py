@@ -1,0 +1,213 @@
+#!/usr/bin/env python3
+"""Resolution and sound-speed study of the falling cylinder against Glowinski et al. (2001).
+
+Usage: convergence.py RUN_DIR [RUN_DIR ...] [--times T1,T2,...] [--png PATH] [--check]
+
+The runs (output folders of the falling_cylinder case at several dx0 and sound speeds c, either
+method) are grouped by run.json's method and c, and by method and dx0. For each group it prints
+the peak fall speed and the fall speed at --times (default 0.05, 0.1, 0.2, 0.3 s), each against
+the reference as (run - ref) / ref of the fall speed -v (positive: the run falls faster), and
+  - over dx0 (at least three spacings): the observed order and the Richardson-extrapolated value
+    of each quantity from the three finest (Celik et al. 2008, scenarios/common/convergence.py);
+  - over c (at least three sound speeds): the same in 1 / c, i.e. the incompressible limit.
+It also prints, for the finest run of each (method, c) group, the worst deviation over every
+reference time from --from (0.05 s) on, and where it is.
+
+Figures (into the first run's folder unless --png gives the prefix):
+  falling_convergence.png   peak and v(t_k) deviations against dx0, with the extrapolated values
+  falling_deviation.png     (run - ref) / ref of the fall speed against t, every run
+
+--check (issue bounds; 'off' skips one): the extrapolated peak within --peak-tol (0.01) of
+0.05575 m/s for every (method, c) group with three spacings, and the finest run of each such group
+within --v-tol (0.03) of the reference at every reference time from --from on.
+"""
+import os
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+from convergence import three_grid  # noqa: E402
+from results import (Checker, _pyplot, analysis_parser, load_reference_csv, load_runs, parse_bound,  # noqa: E402
+                     parse_times, save_figure)
+
+REFERENCE_MAX_SPEED = 0.05575  # m/s, Glowinski et al. 2001 (reference file summary)
+
+
+def sound_speed(run):
+    return run.case["fluid"]["sound_speed_m_s"]
+
+
+class Measured:
+    """A run's fall speed -v at the check times and its peak, relative to the reference."""
+
+    def __init__(self, run, times, t_ref, v_ref):
+        b = run.bodies
+        self.run, self.dx0, self.c, self.method = run, run.dx0, sound_speed(run), run.method
+        self.t_end = float(b["t"][-1])
+        self.speed = {t: float(-np.interp(t, b["t"], b["vy"])) if t <= self.t_end else float("nan") for t in times}
+        self.ref = {t: float(-np.interp(t, t_ref, v_ref)) for t in times}
+        self.peak = float(np.max(-b["vy"]))
+        self.peak_time = float(b["t"][np.argmax(-b["vy"])])
+        self.reaches_peak = self.t_end >= float(t_ref[np.argmax(-v_ref)])
+        covered = (t_ref >= b["t"][0]) & (t_ref <= self.t_end)
+        self.t_cmp = t_ref[covered]
+        self.dev_cmp = (-np.interp(self.t_cmp, b["t"], b["vy"]) + v_ref[covered]) / -v_ref[covered]
+
+    def dev(self, t):
+        return (self.speed[t] - self.ref[t]) / self.ref[t]
+
+    def peak_dev(self):
+        return (self.peak - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED
+
+
+def label(method, c=None, dx0=None):
+    parts = [method] + ([f"c = {c:g} m/s"] if c is not None else []) + ([f"dx0 = {dx0:.3g} m"] if dx0 else [])
+    return ", ".join(parts)
+
+
+def extrapolate(rows, key, value):
+    """three_grid over the three smallest of `key` (dx0 or 1 / c) of rows whose value is finite."""
+    usable = [r for r in rows if np.isfinite(value(r))]
+    usable.sort(key=key)
+    if len(usable) < 3:
+        return None
+    three = usable[:3]
+    return three_grid([key(r) for r in three], [value(r) for r in three])
+
+
+def study(title, rows, key, times, ref_at):
+    """Prints one group's table and extrapolations; returns {quantity: Extrapolation or None}."""
+    print(f"\n{title}")
+    print("  dx0 [m]    c [m/s]  t reached  peak [m/s] (dev)      " + "  ".join(f"v({t:g} s) dev" for t in times))
+    for r in rows:
+        peak = f"{r.peak:.5f} ({r.peak_dev():+.2%})" if r.reaches_peak else "not reached       "
+        cells = "  ".join(f"{r.dev(t):+10.2%}" if np.isfinite(r.speed[t]) else "        --" for t in times)
+        print(f"  {r.dx0:.3e}  {r.c:6.2f}   {r.t_end:7.3f}    {peak}  {cells}")
+    out = {"peak": extrapolate([r for r in rows if r.reaches_peak], key, lambda r: r.peak)}
+    for t in times:
+        out[t] = extrapolate(rows, key, lambda r, t=t: r.speed[t])
+    if any(e is not None for e in out.values()):
+        e = out["peak"]
+        if e is not None:
+            dev = (e.value - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED
+            print(f"  peak: {e.text('{:.5f}')}; against Glowinski {dev:+.2%}")
+        for t in times:
+            e = out[t]
+            if e is not None:
+                print(f"  v({t:g} s): {e.text('{:.5f}')}; against the reference {(e.value - ref_at[t]) / ref_at[t]:+.2%}")
+    return out
+
+
+def plot(groups, extrapolated, times, t_ref, v_ref, prefix):
+    plt = _pyplot()
+    if plt is None:
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    markers = "osd^v<>"
+    for k, (name, rows) in enumerate(groups.items()):
+        dx = [r.dx0 for r in rows if r.reaches_peak]
+        axes[0].plot(dx, [100 * r.peak_dev() for r in rows if r.reaches_peak], "-" + markers[k % 7], label=name)
+        e = extrapolated[name]["peak"]
+        if e is not None and e.converged:
+            axes[0].plot([0], [100 * (e.value - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED], markers[k % 7],
+                         mfc="none", ms=9, color=axes[0].lines[-1].get_color(),
+                         label=f"{name}: extrapolated (p = {e.order:.2f})")
+        for j, t in enumerate(times):
+            ok = [r for r in rows if np.isfinite(r.speed[t])]
+            axes[1].plot([r.dx0 for r in ok], [100 * r.dev(t) for r in ok], "-" + markers[k % 7],
+                         color=f"C{j}", alpha=1.0 if k == 0 else 0.55, label=f"{name}, t = {t:g} s")
+    axes[0].axhspan(-1, 1, color="k", alpha=0.1, label="within 1 %")
+    axes[0].set_title("peak fall speed against Glowinski et al. (0.05575 m/s)")
+    axes[1].axhspan(-3, 3, color="k", alpha=0.1)
+    axes[1].set_title("fall speed at fixed times against the reference")
+    for ax in axes:
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_xlim(left=-1e-5)
+        ax.set_xlabel("dx0 [m]")
+        ax.set_ylabel("(run - ref) / ref [%]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    save_figure(plt, fig, prefix + "falling_convergence.png")
+
+    fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
+    styles = {1.0: "-", 2.0: "--", 4.0: ":"}
+    for name, rows in groups.items():
+        for r in rows:
+            ax.plot(r.t_cmp, 100 * r.dev_cmp, styles.get(r.c, "-."), marker=".",
+                    label=f"{r.method}, c = {r.c:g}, dx0 = {r.dx0:.3g}")
+    ax.axhspan(-3, 3, color="k", alpha=0.1)
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_ylim(-15, 15)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("fall speed (run - ref) / ref [%]")
+    ax.set_title("Falling cylinder: deviation from Glowinski et al. at the reference times")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=6, ncol=2)
+    save_figure(plt, fig, prefix + "falling_deviation.png")
+
+
+def main():
+    parser = analysis_parser(__doc__)
+    parser.add_argument("--times", type=parse_times, default=[0.05, 0.1, 0.2, 0.3],
+                        help="comma-separated times of the fixed-time comparison [s]")
+    parser.add_argument("--from", dest="t_from", type=float, default=0.05,
+                        help="the finest runs are compared at every reference time from this on [s]")
+    parser.add_argument("--peak-tol", type=parse_bound, default=0.01, help="bound on the extrapolated peak")
+    parser.add_argument("--v-tol", type=parse_bound, default=0.03, help="bound on the finest run's fall speed")
+    parser.add_argument("--png", default=None, help="prefix of the figures (default: the first run's folder)")
+    args = parser.parse_args()
+
+    t_ref, v_ref = load_reference_csv(os.path.join(HERE, "reference_glowinski2001_v.csv"))
+    measured = [Measured(r, args.times, t_ref, v_ref) for r in load_runs(args.runs)]
+    ref_at = measured[0].ref
+    checker = Checker()
+
+    by_resolution, extrapolated = {}, {}
+    for m in sorted(measured, key=lambda m: (m.method, m.c, -m.dx0)):
+        by_resolution.setdefault(label(m.method, c=m.c), []).append(m)
+    for name, rows in by_resolution.items():
+        extrapolated[name] = study(f"{name}: over dx0", rows, lambda r: r.dx0, args.times, ref_at)
+        finest = min(rows, key=lambda r: r.dx0)
+        later = finest.t_cmp >= args.t_from
+        if later.any():
+            worst = int(np.argmax(np.abs(finest.dev_cmp[later])))
+            print(f"  finest ({finest.dx0:.3g} m) at the {later.sum()} reference times from {args.t_from:g} s: worst "
+                  f"{finest.dev_cmp[later][worst]:+.2%} at t = {finest.t_cmp[later][worst]:.4f} s (run to "
+                  f"{finest.t_end:.3f} s)")
+        if args.check and len(rows) >= 3:
+            e = extrapolated[name]["peak"]
+            if args.peak_tol is not None:
+                ok = e is not None and e.converged and e.monotone
+                dev = (e.value - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED if ok else float("nan")
+                checker.require(ok and abs(dev) <= args.peak_tol,
+                                f"{name}: extrapolated peak " + (f"{e.value:.5f} m/s, {dev:+.2%} of "
+                                f"{REFERENCE_MAX_SPEED} (bound {args.peak_tol:.0%})" if ok else "not available"))
+            if args.v_tol is not None and later.any():
+                over = np.abs(finest.dev_cmp[later]) > args.v_tol
+                worst = int(np.argmax(np.abs(finest.dev_cmp[later])))
+                checker.require(not over.any(), f"{name}, dx0 = {finest.dx0:.3g} m: fall speed within "
+                                f"{args.v_tol:.0%} of the reference at {(~over).sum()} of the {later.sum()} reference "
+                                f"times from {args.t_from:g} s (worst {finest.dev_cmp[later][worst]:+.2%} at "
+                                f"t = {finest.t_cmp[later][worst]:.4f} s)")
+                if finest.t_end < t_ref[-1]:
+                    checker.require(False, f"{name}: the finest run ends at {finest.t_end:.3f} s, before the "
+                                    f"reference's last time {t_ref[-1]:.3f} s")
+
+    by_sound_speed = {}
+    for m in sorted(measured, key=lambda m: (m.method, -m.dx0, m.c)):
+        by_sound_speed.setdefault(label(m.method, dx0=m.dx0), []).append(m)
+    for name, rows in by_sound_speed.items():
+        if len({r.c for r in rows}) >= 2:
+            study(f"{name}: over the sound speed (extrapolated in 1 / c)", rows, lambda r: 1.0 / r.c, args.times,
+                  ref_at)
+
+    if not args.no_figures:
+        prefix = args.png if args.png is not None else os.path.join(measured[0].run.dir, "")
+        plot(by_resolution, extrapolated, args.times, t_ref, v_ref, prefix)
+    return checker.report() if args.check else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
