@@ -290,3 +290,72 @@ TEST_CASE("analysis: the falling cylinder's convergence study recovers the order
     CHECK_THAT(r.out, Catch::Contains("extrapolated peak 0.05715 m/s, +2.51% of 0.05575 (bound 1%)"));
   }
 }
+
+TEST_CASE("analysis: the Couette convergence study recovers the limit put into its runs and measures the wobble",
+          "[analysis][scenario]") {
+  // Copies of a short coarse run get a body height y = y_ref(t) + 0.01 H (dx0 / 2.5e-4)^2 on the
+  // reference's times (plus a 0.05 s grid), at H / dx0 = 40, 60 and 80; the finest also gets a
+  // wobble of amplitude A sin(2 pi t / 1 s). The three-grid procedure is exact for such data at
+  // every reference time, so the extrapolated curve must lie on Feng's (0.0000 H) with order 2.00.
+  // The finest run's own deviation is 0.01 (40 / 80)^2 = 0.0025 H, inside the 0.01 H bound. With
+  // the wobble (A = 1e-3 H) its oscillation about a quadratic trend over the last 10 s is 2 A,
+  // which fails the 0.001 H bound; without it the trend check passes (the piecewise-linear
+  // reference itself leaves about 2e-4 H about a quadratic).
+  TempDir dir;
+  const fs::path out = dir / "run";
+  {
+    const Result r = run(quoted(std::string(IBSPH_COUETTE_MIGRATION)) + " --dx 2.5e-4 --t-end 0.01 --quiet --threads 1 --out " +
+                             quoted(out),
+                         dir / "run.log");
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+  }
+  const std::string reference = std::string(IBSPH_SOURCE_DIR) + "/scenarios/couette_migration/reference_feng2002_y.csv";
+  const auto make_runs = [&](const std::string& prefix, double wobble) {
+    std::string folders;
+    for (int n : {40, 60, 80}) {
+      const fs::path run_dir = dir / (prefix + std::to_string(n));
+      fs::copy(out, run_dir, fs::copy_options::recursive);
+      edit_with_numpy(dir, "import json, math\n"
+                           "d = " + quoted(run_dir) + "\n"
+                           "H = 0.01\n"
+                           "dx = H / " + std::to_string(n) + "\n"
+                           "a = " + std::to_string(n == 80 ? wobble : 0.0) + " * H\n"
+                           "ref = np.loadtxt(" + quoted(reference) + ", delimiter=',', comments='#', skiprows=7)\n"
+                           "t = np.union1d(np.arange(0, 70.001, 0.05), ref[:, 0])\n"
+                           "b = np.load(d + '/bodies.npy')\n"
+                           "new = np.zeros(len(t), b.dtype)\n"
+                           "new['t'] = t\n"
+                           "new['y'] = np.interp(t, ref[:, 0], ref[:, 1]) + 0.01 * H * (dx / 2.5e-4) ** 2"
+                           " + a * np.sin(2 * math.pi * t)\n"
+                           "np.save(d + '/bodies.npy', new)\n"
+                           "meta = json.load(open(d + '/run.json'))\n"
+                           "meta['case']['numerics']['dx0_m'] = dx\n"
+                           "json.dump(meta, open(d + '/run.json', 'w'))");
+      folders += " " + quoted(run_dir);
+    }
+    return folders;
+  };
+  const std::string convergence =
+      python() + " " + quoted(std::string(IBSPH_SOURCE_DIR) + "/scenarios/couette_migration/convergence.py");
+  {
+    const Result r = run(convergence + make_runs("smooth_", 0.0) + " --check --png " + quoted(dir / "study_"),
+                         dir / "a.log");
+    INFO(r.out);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("extrapolated curve: max |y - y_ref| / H = 0.0000"));
+    CHECK_THAT(r.out, Catch::Contains("monotone convergence at 17 of 17 reference times"));
+    CHECK_THAT(r.out, Catch::Contains("  2.00   2.00"));
+    CHECK_THAT(r.out, Catch::Contains("max |y - y_ref| / H = 0.0025 H"));
+    CHECK_THAT(r.out, Catch::Contains("check: all 2 checks passed"));
+    CHECK(is_png(dir / "study_couette_deviation.png"));
+  }
+  {
+    const Result r = run(convergence + make_runs("wobbly_", 1e-3) + " --check --no-figures", dir / "b.log");
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Catch::Contains("oscillation about the trend over the last 10 s 0.002"));  // 2 A + 2e-4
+    CHECK_THAT(r.out, Catch::Contains("check passed: direct, c = 0.25 m/s, dx0 = 0.000125 m: max |y - y_ref| / H = 0.00"));
+    CHECK_THAT(r.out, Catch::Contains("check: 1 of 2 checks failed"));
+  }
+}

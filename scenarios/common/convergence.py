@@ -73,3 +73,25 @@ def two_grid(h, f, order):
     (h1, f1), (h2, f2) = sorted(zip(h, f))
     rp = (h2 / h1) ** order
     return (rp * f1 - f2) / (rp - 1)
+
+
+def extrapolate_rows(rows, key, value):
+    """three_grid over the three smallest `key(row)` (a spacing, or 1 / c) of the rows whose
+    `value(row)` is finite; None with fewer than three."""
+    usable = sorted((r for r in rows if math.isfinite(value(r))), key=key)
+    if len(usable) < 3:
+        return None
+    three = usable[:3]
+    return three_grid([key(r) for r in three], [value(r) for r in three])
+
+
+def solid_label(case):
+    """The solid-boundary method of a run's case: 'direct', or 'ib' with its marker retraction,
+    spacing and sweeps (each a separate group in a study)."""
+    solid = case["solid"]
+    if solid["method"] != "ib":
+        return solid["method"]
+    ib = solid.get("ib", {})
+    sweeps = ib.get("sweeps", 1)
+    return (f"ib (markers {ib.get('marker_retraction_dx0', 0.75):g} dx0 in, {ib.get('marker_spacing_dx0', 1.0):g} dx0 "
+            f"apart, {sweeps} sweep{'s' if sweeps != 1 else ''})")

@@ -28,7 +28,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
-from convergence import three_grid  # noqa: E402
+from convergence import extrapolate_rows, solid_label  # noqa: E402
 from results import (Checker, _pyplot, analysis_parser, load_reference_csv, load_runs, parse_bound,  # noqa: E402
                      parse_times, save_figure)
 
@@ -44,7 +44,7 @@ class Measured:
 
     def __init__(self, run, times, t_ref, v_ref):
         b = run.bodies
-        self.run, self.dx0, self.c, self.method = run, run.dx0, sound_speed(run), run.method
+        self.run, self.dx0, self.c, self.method = run, run.dx0, sound_speed(run), solid_label(run.case)
         self.t_end = float(b["t"][-1])
         self.speed = {t: float(-np.interp(t, b["t"], b["vy"])) if t <= self.t_end else float("nan") for t in times}
         self.ref = {t: float(-np.interp(t, t_ref, v_ref)) for t in times}
@@ -67,16 +67,6 @@ def label(method, c=None, dx0=None):
     return ", ".join(parts)
 
 
-def extrapolate(rows, key, value):
-    """three_grid over the three smallest of `key` (dx0 or 1 / c) of rows whose value is finite."""
-    usable = [r for r in rows if np.isfinite(value(r))]
-    usable.sort(key=key)
-    if len(usable) < 3:
-        return None
-    three = usable[:3]
-    return three_grid([key(r) for r in three], [value(r) for r in three])
-
-
 def study(title, rows, key, times, ref_at):
     """Prints one group's table and extrapolations; returns {quantity: Extrapolation or None}."""
     print(f"\n{title}")
@@ -85,9 +75,9 @@ def study(title, rows, key, times, ref_at):
         peak = f"{r.peak:.5f} ({r.peak_dev():+.2%})" if r.reaches_peak else "not reached       "
         cells = "  ".join(f"{r.dev(t):+10.2%}" if np.isfinite(r.speed[t]) else "        --" for t in times)
         print(f"  {r.dx0:.3e}  {r.c:6.2f}   {r.t_end:7.3f}    {peak}  {cells}")
-    out = {"peak": extrapolate([r for r in rows if r.reaches_peak], key, lambda r: r.peak)}
+    out = {"peak": extrapolate_rows([r for r in rows if r.reaches_peak], key, lambda r: r.peak)}
     for t in times:
-        out[t] = extrapolate(rows, key, lambda r, t=t: r.speed[t])
+        out[t] = extrapolate_rows(rows, key, lambda r, t=t: r.speed[t])
     if any(e is not None for e in out.values()):
         e = out["peak"]
         if e is not None:
