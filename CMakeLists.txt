@@ -11,7 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Instruction set: the host's by default (AVX-512 on the development machines);
+# Instruction set: the host's by default (AVX-512 or AVX2 on the development machines);
 # IBSPH_PORTABLE=ON builds for baseline x86-64 (SSE2) so binaries run anywhere.
 option(IBSPH_PORTABLE "Build for baseline x86-64 instead of -march=native" OFF)
 option(IBSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

@@ -197,6 +197,20 @@ struct BatchIndex {
     c = batch_d(_mm512_permutex2var_pd(t0, second, t2));
     b = batch_d(_mm512_permutex2var_pd(t1, first, t3));
     d = batch_d(_mm512_permutex2var_pd(t1, second, t3));
+#elif defined(__AVX__)
+    // AVX2 (4 lanes): 4 32-byte loads and a 4 x 4 transpose (4 unpacks, 4 lane permutes)
+    // instead of 16 scalar loads and 12 inserts.
+    static_assert(simd_width == 4);
+    const auto rec = [&](int l) { return _mm256_loadu_pd(records + 4 * std::size_t(row[l])); };
+    const __m256d r0 = rec(0), r1 = rec(1), r2 = rec(2), r3 = rec(3);  // a_l b_l c_l d_l
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1);                      // a0 a1 c0 c1
+    const __m256d t1 = _mm256_unpackhi_pd(r0, r1);                      // b0 b1 d0 d1
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3);                      // a2 a3 c2 c3
+    const __m256d t3 = _mm256_unpackhi_pd(r2, r3);                      // b2 b3 d2 d3
+    a = batch_d(_mm256_permute2f128_pd(t0, t2, 0x20));
+    c = batch_d(_mm256_permute2f128_pd(t0, t2, 0x31));
+    b = batch_d(_mm256_permute2f128_pd(t1, t3, 0x20));
+    d = batch_d(_mm256_permute2f128_pd(t1, t3, 0x31));
 #else
     alignas(64) double v[4][simd_width];
     for (std::size_t l = 0; l < simd_width; ++l)

@@ -22,17 +22,19 @@ struct RenormalisedVelocityDerivativesPass {
   detail::TensorSolveParams solve;
   double min_r2_below;  // track min r^2 over the pairs j != i with r^2 < this (eq. 29's dx_min)
 
-  // A particle's pair loop runs in two sweeps over each chunk of up to `chunk_rows` rows: the
-  // first computes the pair geometry and the 16 tensor sums and keeps, per row, what the
-  // velocity sums need (r_ij, omega F, omega F / r^2, u_j - u_i) in a buffer that stays in L1;
-  // the second adds the 10 velocity sums from it. Each sum still runs over the rows in order,
-  // with the same arithmetic, so the results are the bits of the one-sweep loop; but neither
-  // sweep needs more registers than AVX-512 has: the one-sweep loop kept 26 accumulators and 4
-  // i-values live and spilled (52 of its 183 instructions per row touched the stack).
+  // A particle's pair loop runs in three sweeps over each chunk of up to `chunk_rows` rows: the
+  // first computes the pair geometry and the 7 omega F tensor sums (A, T2) and keeps, per row,
+  // what the other sums need (r_ij, omega F, omega F / r^2, u_j - u_i) in a buffer that stays in
+  // L1; the second adds the 9 omega F / r^2 tensor sums (T1, Q) from it, the third the 10
+  // velocity sums. Each sum still runs over the rows in order, with the same arithmetic, so the
+  // results are the bits of a one-sweep loop; but no sweep needs more registers than AVX2's 16:
+  // the one-sweep loop kept 26 accumulators and 4 i-values live and spilled (52 of its 183
+  // instructions per row touched the stack with AVX-512), and a sweep of all 16 tensor sums
+  // still spilled with AVX2 (docs/performance.md, "AVX2").
   static constexpr int chunk_rows = 32;
 
   template <class T>
-  struct RowValues {  // what the second sweep reads of a row
+  struct RowValues {  // what the second and third sweeps read of a row
     T dx, dy, w, v, dux, duy;
   };
   template <class T>
@@ -59,9 +61,10 @@ struct RenormalisedVelocityDerivativesPass {
         T vxj;  // the record field: v_x
         const auto p = detail::pair_geometry(g, xi, yi, j, vx, vxj);
         const T v = p.w * p.inv_r2;
-        s.add(p, v);
+        s.add_w(p.dx, p.dy, p.w);
         buffer[k] = {p.dx, p.dy, p.w, v, vxj - vxi, j(vy) - vyi};  // u_j - u_i
       }
+      for (int k = 0; k < n; ++k) s.add_v(buffer[k].dx, buffer[k].dy, buffer[k].v);
       for (int k = 0; k < n; ++k) {
         const RowValues<T>& r = buffer[k];
         if constexpr (track_min) {

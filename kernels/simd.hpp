@@ -1,6 +1,6 @@
 #pragma once
 // The SIMD batch type every pass uses, chosen at build time for the host (-march=native picks
-// AVX-512 here) or for baseline x86-64 with IBSPH_PORTABLE.
+// AVX-512 or AVX2 on the development machines) or for baseline x86-64 with IBSPH_PORTABLE.
 #include <xsimd/xsimd.hpp>
 
 #include <algorithm>
