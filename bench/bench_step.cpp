@@ -2,7 +2,8 @@
 // neighbour search, Fickian shifting as in the scenarios) of a closed box of fluid with one wall
 // layer, in particle-steps per second, from 3e4 to 2e6 particles, on 1 and 2 threads. Each pair
 // pass of the pipeline is also timed alone, in pairs per second and as a flop rate against the
-// machine's peak, which BM_machine_peak measures (see flops_per_pair below for the counting).
+// machine's peak (counter peak_share: the rate over the FMA peak of as many threads, measured in
+// the same process; BM_machine_peak shows the peak itself; flops_per_pair below gives the counting).
 // GCC 12 false positive in its AVX-512 headers (GCC bug 105593), see kernels/derivatives.cpp.
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -10,6 +11,8 @@
 #endif
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -81,6 +84,25 @@ void BM_machine_peak(benchmark::State& state) {
 }
 BENCHMARK(BM_machine_peak)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same peak measured once per thread count inside the process (the best of 5 runs of the
+// chains), for the pass benchmarks' share of it: the share comes from the same run as the pass.
+double machine_peak_flops(int threads) {
+  static std::map<int, double> measured;
+  if (const auto m = measured.find(threads); m != measured.end()) return m->second;
+  set_threads(threads);
+  constexpr int64_t iterations = 1 << 22;
+  double best = 0, sink = 0;
+  for (int k = 0; k < 5; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+#pragma omp parallel reduction(+ : sink)
+    sink += fma_chains(iterations);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::max(best, double(max_threads()) * iterations * flops_per_fma_iteration / seconds);
+  }
+  benchmark::DoNotOptimize(sink);
+  return measured[threads] = best;
+}
+
 // Flops per listed pair of each pair pass, counted by hand from the pair functions in kernels/
 // (add, subtract, multiply, divide and square root 1 each, an FMA 2; min/max/select/rounding 0),
 // for the SIMD loop. Common to all: the pair geometry of renormalisation.hpp's pair_geometry
@@ -141,12 +163,16 @@ void BM_pipeline_pass(benchmark::State& state) {
   passes.push_back("shifting_displacements");
   const auto name = passes[std::size_t(state.range(0))];
   for (const auto pass : passes) sim->run_pass(pass);  // every input of every pass is computed
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) sim->run_pass(name);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   state.SetLabel(std::string(name));
   const double pairs = double(state.iterations()) * double(sim->search().pairs());
   state.SetItemsProcessed(int64_t(pairs));  // pairs per second
   if (const auto f = flops_per_pair.find(name); f != flops_per_pair.end()) {
     state.counters["flops"] = benchmark::Counter(pairs * f->second, benchmark::Counter::kIsRate);
+    // the flop rate over the machine's peak on as many threads, measured in this process
+    state.counters["peak_share"] = pairs * f->second / seconds / machine_peak_flops(int(state.range(1)));
   }
 }
 BENCHMARK(BM_pipeline_pass)
