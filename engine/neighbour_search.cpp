@@ -254,6 +254,28 @@ void NeighbourSearch::copy_slot_positions(std::span<const double> xs, std::span<
   std::fill(slot_y_.begin() + n, slot_y_.end(), std::numeric_limits<double>::quiet_NaN());
 }
 
+#if !(defined(__AVX512F__) && defined(__AVX512VL__)) && defined(__AVX2__)
+namespace {
+// AVX2 has no compress: for each 4-bit hit mask, the byte shuffle that moves the hit lanes' 32-bit
+// indices to the front, in lane order (the order of the scalar scan).
+struct CompressTable {
+  alignas(16) uint8_t shuffle[16][16];
+  constexpr CompressTable() : shuffle{} {
+    for (int m = 0; m < 16; ++m) {
+      int out = 0;
+      for (int lane = 0; lane < 4; ++lane) {
+        if ((m & (1 << lane)) == 0) continue;
+        for (int byte = 0; byte < 4; ++byte) shuffle[m][4 * out + byte] = uint8_t(4 * lane + byte);
+        ++out;
+      }
+      for (int k = 4 * out; k < 16; ++k) shuffle[m][k] = 0x80;  // zero the rest
+    }
+  }
+};
+constexpr CompressTable compress_table{};
+}  // namespace
+#endif
+
 void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const double> y, int32_t n) {
   constexpr int32_t lanes = kernels::block_lanes;
   const int32_t n_blocks = (n + lanes - 1) / lanes;
@@ -284,6 +306,8 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
     }
 #if defined(__AVX512F__) && defined(__AVX512VL__)
     __m512d min_r2 = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+#elif defined(__AVX2__)
+    __m256d min_r2 = _mm256_set1_pd(std::numeric_limits<double>::infinity());
 #endif
     // Locals, so that the compiler need not reload them after each store into the lists.
     const double* const sx = slot_x_.data();
@@ -301,6 +325,8 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
           const batch_d xi(x[i]), yi(y[i]);
 #if defined(__AVX512F__) && defined(__AVX512VL__)
           const __m256i self = _mm256_set1_epi32(i);
+#elif defined(__AVX2__)
+          const __m128i self = _mm_set1_epi32(i);
 #endif
           for (int32_t c : adjacent_[std::size_t(particle_cell_[std::size_t(i)])]) {
             if (c < 0) break;
@@ -331,6 +357,19 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
               _mm256_storeu_si256(reinterpret_cast<__m256i*>(list.data() + count), _mm256_maskz_compress_epi32(m, j));
               count += std::popcount(static_cast<uint32_t>(m));
               min_r2 = _mm512_mask_min_pd(min_r2, m, min_r2, r2);
+#elif defined(__AVX2__)
+              // The same with a byte shuffle from compress_table for the compress, and a blend
+              // for the masked min.
+              static_assert(simd_width == 4);
+              const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(slot_particle + s));
+              const uint32_t not_self = ~uint32_t(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(j, self)))) & 0xFu;
+              const uint32_t m = hits & not_self;
+              const __m128i order = _mm_load_si128(reinterpret_cast<const __m128i*>(compress_table.shuffle[m]));
+              _mm_storeu_si128(reinterpret_cast<__m128i*>(list.data() + count), _mm_shuffle_epi8(j, order));
+              count += std::popcount(m);
+              const __m256d lanes_hit = _mm256_castsi256_pd(_mm256_set_epi64x(-int64_t((m >> 3) & 1u), -int64_t((m >> 2) & 1u),
+                                                                             -int64_t((m >> 1) & 1u), -int64_t(m & 1u)));
+              min_r2 = _mm256_blendv_pd(min_r2, _mm256_min_pd(min_r2, r2), lanes_hit);
 #else
               alignas(simd_alignment) double r2_lane[simd_width];
               r2.store_aligned(r2_lane);
@@ -365,6 +404,8 @@ void NeighbourSearch::list_neighbours(std::span<const double> x, std::span<const
     }
 #if defined(__AVX512F__) && defined(__AVX512VL__)
     mine.min_r2 = _mm512_reduce_min_pd(min_r2);
+#elif defined(__AVX2__)
+    mine.min_r2 = kernels::lanes_min(batch_d(min_r2));
 #endif
     // Block offsets once every thread's rows are known, then each thread copies its own share.
 #pragma omp barrier
