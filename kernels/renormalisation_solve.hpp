@@ -32,9 +32,9 @@ struct TensorSums {
     const T z(0.0);
     return {z, z, z, z, z, z, z, z, z, z, z, z, z, z, z, z};
   }
-  // The same sums in two halves, each with the arithmetic of add(): the omega F sums (A, T2) and
-  // the omega F / r^2 sums (T1, Q), for a pair loop that runs them in separate sweeps so that
-  // neither keeps all 16 accumulators live (AVX2 has 16 registers).
+  // The sums in two halves: the omega F sums (A, T2) and the omega F / r^2 sums (T1, Q), so that
+  // a pair loop can run them in separate sweeps and neither keeps all 16 accumulators live (AVX2
+  // has 16 registers).
   void add_w(const T& dx, const T& dy, const T& w) {
     const T xx = dx * dx, xy = dx * dy, yy = dy * dy;
     const T wxx = w * xx, wxy = w * xy, wyy = w * yy;
@@ -61,25 +61,8 @@ struct TensorSums {
   }
   // p.w = omega_j F(r_ij); v = p.w / r^2 (0 for the self pair).
   void add(const Pair<T>& p, const T& v) {
-    const T xx = p.dx * p.dx, xy = p.dx * p.dy, yy = p.dy * p.dy;
-    const T wxx = p.w * xx, wxy = p.w * xy, wyy = p.w * yy;
-    axx += wxx;
-    axy += wxy;
-    ayy += wyy;
-    t2xxx += wxx * p.dx;
-    t2xxy += wxx * p.dy;
-    t2xyy += wyy * p.dx;
-    t2yyy += wyy * p.dy;
-    const T vxx = v * xx, vxy = v * xy, vyy = v * yy;
-    t1xxx += vxx * p.dx;
-    t1xxy += vxx * p.dy;
-    t1xyy += vyy * p.dx;
-    t1yyy += vyy * p.dy;
-    qxxxx += vxx * xx;
-    qxxxy += vxx * xy;
-    qxxyy += vxx * yy;
-    qxyyy += vxy * yy;
-    qyyyy += vyy * yy;
+    add_w(p.dx, p.dy, p.w);
+    add_v(p.dx, p.dy, v);
   }
 };
 
