@@ -27,10 +27,10 @@ struct RenormalisedVelocityDerivativesPass {
   // what the other sums need (r_ij, omega F, omega F / r^2, u_j - u_i) in a buffer that stays in
   // L1; the second adds the 9 omega F / r^2 tensor sums (T1, Q) from it, the third the 10
   // velocity sums. Each sum still runs over the rows in order, with the same arithmetic, so the
-  // results are the bits of a one-sweep loop; but no sweep needs more registers than AVX2's 16:
-  // the one-sweep loop kept 26 accumulators and 4 i-values live and spilled (52 of its 183
-  // instructions per row touched the stack with AVX-512), and a sweep of all 16 tensor sums
-  // still spilled with AVX2 (docs/performance.md, "AVX2").
+  // results are the bits of a one-sweep loop; but each sweep keeps at most 10 accumulators
+  // live: the one-sweep loop kept 26 and 4 i-values and spilled (52 of its 183 instructions per
+  // row touched the stack with AVX-512), and a sweep of all 16 tensor sums still spilled with
+  // AVX2's 16 registers (docs/performance.md, "AVX2").
   static constexpr int chunk_rows = 32;
 
   template <class T>
