@@ -95,3 +95,21 @@ def solid_label(case):
     sweeps = ib.get("sweeps", 1)
     return (f"ib (markers {ib.get('marker_retraction_dx0', 0.75):g} dx0 in, {ib.get('marker_spacing_dx0', 1.0):g} dx0 "
             f"apart, {sweeps} sweep{'s' if sweeps != 1 else ''})")
+
+
+def study_label(method, c=None, dx0=None):
+    """'method, c = ... m/s' or 'method, dx0 = ... m': the name of a group of a study."""
+    parts = [method] + ([f"c = {c:g} m/s"] if c is not None else []) + ([f"dx0 = {dx0:.4g} m"] if dx0 else [])
+    return ", ".join(parts)
+
+
+def study_groups(rows):
+    """Rows with .method, .c and .dx0, grouped two ways: by method and c, each group coarsest
+    first (the resolution studies), and by method and dx0, each by increasing c, only where c
+    takes at least two values (the sound-speed studies). Two dicts {label: [rows]}."""
+    by_resolution, by_sound_speed = {}, {}
+    for r in sorted(rows, key=lambda r: (r.method, r.c, -r.dx0)):
+        by_resolution.setdefault(study_label(r.method, c=r.c), []).append(r)
+    for r in sorted(rows, key=lambda r: (r.method, -r.dx0, r.c)):
+        by_sound_speed.setdefault(study_label(r.method, dx0=r.dx0), []).append(r)
+    return by_resolution, {k: v for k, v in by_sound_speed.items() if len({r.c for r in v}) >= 2}

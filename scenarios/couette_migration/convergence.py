@@ -28,7 +28,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
-from convergence import extrapolate_rows, solid_label  # noqa: E402
+from convergence import extrapolate_rows, solid_label, study_groups  # noqa: E402
 from results import (Checker, _pyplot, analysis_parser, load_reference_csv, load_runs, parse_bound,  # noqa: E402
                      save_figure)
 
@@ -63,11 +63,6 @@ class Measured:
         if self.worst is None:
             return "no reference time covered"
         return f"{abs(self.dev[self.worst]):.4f} H at {self.t[self.worst]:.2f} s"
-
-
-def label(method, c=None, dx0=None):
-    parts = [method] + ([f"c = {c:g} m/s"] if c is not None else []) + ([f"dx0 = {dx0:.4g} m"] if dx0 else [])
-    return ", ".join(parts)
 
 
 def study(title, rows, key, t_ref):
@@ -136,9 +131,8 @@ def main():
     measured = [Measured(r, t_ref, y_ref, args.trend_window) for r in load_runs(args.runs)]
     checker = Checker()
 
-    by_resolution, curves = {}, {}
-    for m in sorted(measured, key=lambda m: (m.method, m.c, -m.dx0)):
-        by_resolution.setdefault(label(m.method, c=m.c), []).append(m)
+    by_resolution, by_sound_speed = study_groups(measured)
+    curves = {}
     for name, rows in by_resolution.items():
         curves[name] = study(f"{name}: over dx0", rows, lambda r: r.dx0, t_ref)
         finest = min(rows, key=lambda r: r.dx0)
@@ -156,12 +150,8 @@ def main():
                             f"{where}: oscillation about the trend over the last {args.trend_window:g} s "
                             f"{finest.about_trend:.5f} H (bound {args.trend_tol:g})")
 
-    by_sound_speed = {}
-    for m in sorted(measured, key=lambda m: (m.method, -m.dx0, m.c)):
-        by_sound_speed.setdefault(label(m.method, dx0=m.dx0), []).append(m)
     for name, rows in by_sound_speed.items():
-        if len({r.c for r in rows}) >= 2:
-            study(f"{name}: over the sound speed (extrapolated in 1 / c)", rows, lambda r: 1.0 / r.c, t_ref)
+        study(f"{name}: over the sound speed (extrapolated in 1 / c)", rows, lambda r: 1.0 / r.c, t_ref)
 
     if not args.no_figures:
         prefix = args.png if args.png is not None else os.path.join(measured[0].run.dir, "")

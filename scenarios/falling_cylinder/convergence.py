@@ -28,7 +28,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
-from convergence import extrapolate_rows, solid_label  # noqa: E402
+from convergence import extrapolate_rows, solid_label, study_groups  # noqa: E402
 from results import (Checker, _pyplot, analysis_parser, load_reference_csv, load_runs, parse_bound,  # noqa: E402
                      parse_times, save_figure)
 
@@ -60,11 +60,6 @@ class Measured:
 
     def peak_dev(self):
         return (self.peak - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED
-
-
-def label(method, c=None, dx0=None):
-    parts = [method] + ([f"c = {c:g} m/s"] if c is not None else []) + ([f"dx0 = {dx0:.3g} m"] if dx0 else [])
-    return ", ".join(parts)
 
 
 def study(title, rows, key, times, ref_at):
@@ -154,9 +149,8 @@ def main():
     ref_at = measured[0].ref
     checker = Checker()
 
-    by_resolution, extrapolated = {}, {}
-    for m in sorted(measured, key=lambda m: (m.method, m.c, -m.dx0)):
-        by_resolution.setdefault(label(m.method, c=m.c), []).append(m)
+    by_resolution, by_sound_speed = study_groups(measured)
+    extrapolated = {}
     for name, rows in by_resolution.items():
         extrapolated[name] = study(f"{name}: over dx0", rows, lambda r: r.dx0, args.times, ref_at)
         finest = min(rows, key=lambda r: r.dx0)
@@ -185,13 +179,8 @@ def main():
                     checker.require(False, f"{name}: the finest run ends at {finest.t_end:.3f} s, before the "
                                     f"reference's last time {t_ref[-1]:.3f} s")
 
-    by_sound_speed = {}
-    for m in sorted(measured, key=lambda m: (m.method, -m.dx0, m.c)):
-        by_sound_speed.setdefault(label(m.method, dx0=m.dx0), []).append(m)
     for name, rows in by_sound_speed.items():
-        if len({r.c for r in rows}) >= 2:
-            study(f"{name}: over the sound speed (extrapolated in 1 / c)", rows, lambda r: 1.0 / r.c, args.times,
-                  ref_at)
+        study(f"{name}: over the sound speed (extrapolated in 1 / c)", rows, lambda r: 1.0 / r.c, args.times, ref_at)
 
     if not args.no_figures:
         prefix = args.png if args.png is not None else os.path.join(measured[0].run.dir, "")
