@@ -329,7 +329,8 @@ inline void run_blocks(const Pass& pass, const NeighbourBlocksView& nb, BlockRan
       for (int lane0 = 0; lane0 < block_lanes; lane0 += int(simd_width)) {
         const int32_t i0 = b * block_lanes + lane0;
         auto acc = pass.template start<batch_d>(i0);
-        for (int64_t k = 0; k < rows; ++k) pass.pair(acc, load_index(nb.row(b, k) + lane0));
+        const int32_t* const column = nb.row(b, 0) + lane0;  // rows are block_lanes apart
+        for (int64_t k = 0; k < rows; ++k) pass.pair(acc, load_index(column + k * block_lanes));
         pass.finish(acc, i0);
       }
     }

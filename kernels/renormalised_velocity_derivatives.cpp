@@ -135,9 +135,12 @@ struct RenormalisedVelocityDerivativesPass {
         for (int lane0 = 0; lane0 < block_lanes; lane0 += int(simd_width)) {
           const int32_t i0 = b * block_lanes + lane0;
           batch_d lanes(none);
+          // The lanes' column of row 0, captured by value: rows are block_lanes apart, so the
+          // index of row k is one add, not a reload of the block offsets through references.
+          const int32_t* const column = nb.row(b, 0) + lane0;
           particle<batch_d, track_min>(
-              i0, rows, [&](int64_t k) { return detail::load_index(nb.row(b, k) + lane0); },
-              [&](int64_t k) { return lanes_not_equal(nb.row(b, k) + lane0, i0); }, lanes);
+              i0, rows, [column](int64_t k) { return detail::load_index(column + k * block_lanes); },
+              [column, i0](int64_t k) { return lanes_not_equal(column + k * block_lanes, i0); }, lanes);
           if constexpr (track_min) smallest = std::min(smallest, lanes_min(lanes));
         }
       } else {
