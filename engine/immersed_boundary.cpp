@@ -116,9 +116,11 @@ void ImmersedBoundary::build(const NeighbourSearch& search, std::span<const doub
     }
   }
   // Markers at r^n, rigidly with their body.
+  body_rotation_.clear();
+  for (const auto& b : bodies) body_rotation_.emplace_back(b.state.angle);
   for (std::size_t k = 0; k < nm; ++k) {
     const auto& b = bodies[std::size_t(body_[k])];
-    const Vec2 r = rotate({local_x_[k], local_y_[k]}, b.state.angle);
+    const Vec2 r = body_rotation_[std::size_t(body_[k])]({local_x_[k], local_y_[k]});
     rx_[k] = r.x;
     ry_[k] = r.y;
     mx_[k] = b.state.position.x + r.x;
@@ -284,10 +286,11 @@ void ImmersedBoundary::find_inside(const kernels::PeriodicBox& box, std::span<co
     list.index.clear();
     list.rx.clear();
     list.ry.clear();
+    const Rotation to_body(-b.state.angle);
     for (const int32_t i : list.candidates) {
       double dx = x[std::size_t(i)] - b.state.position.x, dy = y[std::size_t(i)] - b.state.position.y;
       box.minimum_image(dx, dy);
-      if (b.shape->contains(rotate({dx, dy}, -b.state.angle))) {
+      if (b.shape->contains(to_body({dx, dy}))) {
         list.index.push_back(i);
         list.rx.push_back(dx);
         list.ry.push_back(dy);
@@ -371,7 +374,7 @@ IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, s
     for (std::size_t k = 0; k < nm; ++k) {
       fx_sum_[k] += fx_[k];
       fy_sum_[k] += fy_[k];
-      totals.magnitude += std::hypot(fx_[k], fy_[k]);
+      totals.magnitude += std::sqrt(fx_[k] * fx_[k] + fy_[k] * fy_[k]);  // a scale only: no hypot
     }
     spread();  // eqs. 22-23
 #pragma omp parallel for if (rows_parallel)

@@ -183,6 +183,7 @@ class ImmersedBoundary {
   };
   HeldLists held_;
   std::vector<double> marker_reach_;  // each body's farthest marker from its centre [m]
+  std::vector<Rotation> body_rotation_;  // each body's rotation at r^n, for its markers
   int64_t list_builds_ = 0;
 };
 

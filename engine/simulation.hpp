@@ -304,6 +304,7 @@ class Simulation {
   ImmersedBoundary ib_;
   std::array<IbStageTotals, 2> ib_totals_{};
   std::vector<IbTarget> ib_targets_;
+  std::vector<Rotation> body_rotation_;  // each body's rotation at r^{n+1}, for its particles
   Stage current_stage_ = Stage::predictor;
 
   OpenBoundaryTotals open_totals_;

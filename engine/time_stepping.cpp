@@ -219,12 +219,15 @@ void Simulation::move_bodies_and_wrap() {
   const auto owner = store_[core_.owner];
   const auto rx = store_[ref_x_], ry = store_[ref_y_], rnx = store_[ref_nx_], rny = store_[ref_ny_];
   auto nx = store_[core_.nx], ny = store_[core_.ny];
+  body_rotation_.clear();
+  for (const auto& b : bodies_) body_rotation_.emplace_back(b.state.angle);
 #pragma omp parallel for schedule(static) if (n >= min_particles_per_parallel_loop)
   for (int32_t i = 0; i < n; ++i) {
     if (kind[i] == static_cast<uint8_t>(ParticleKind::body)) {
       const auto& b = bodies_[std::size_t(owner[i])];
-      const Vec2 p = b.to_world({rx[i], ry[i]});
-      const Vec2 normal = rotate({rnx[i], rny[i]}, b.state.angle);
+      const Rotation& turn = body_rotation_[std::size_t(owner[i])];
+      const Vec2 p = b.state.position + turn({rx[i], ry[i]});  // RigidBody::to_world
+      const Vec2 normal = turn({rnx[i], rny[i]});
       x[i] = p.x;
       y[i] = p.y;
       nx[i] = normal.x;

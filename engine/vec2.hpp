@@ -20,10 +20,14 @@ struct Vec2 {
 inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }  // z component of a x b
 inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
-inline Vec2 rotate(Vec2 a, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return {c * a.x - s * a.y, s * a.x + c * a.y};
-}
+// A rotation by a fixed angle, its cosine and sine taken once: loops over a body's particles or
+// markers rotate each by the body's angle, and a sin/cos pair per point was measurable there.
+struct Rotation {
+  double c = 1, s = 0;
+  explicit Rotation(double angle) : c(std::cos(angle)), s(std::sin(angle)) {}
+  Vec2 operator()(Vec2 a) const { return {c * a.x - s * a.y, s * a.x + c * a.y}; }
+};
+inline Vec2 rotate(Vec2 a, double angle) { return Rotation(angle)(a); }
 // omega e_z x r
 inline Vec2 cross_z(double omega, Vec2 r) { return {-omega * r.y, omega * r.x}; }
 

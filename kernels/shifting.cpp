@@ -1,8 +1,6 @@
 #include "kernels/shifting.hpp"
 
 #include <algorithm>
-#include <array>
-#include <bit>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -87,9 +85,19 @@ void shifting_displacement(const PairContext& ctx, const ShiftingIn& in, VectorO
 
 namespace {
 
-// The j index of lane l of a pair (one particle or one SIMD row).
-inline int32_t lane_index(const detail::LaneIndex& j, std::size_t) { return j.j; }
-inline int32_t lane_index(const detail::BatchIndex& j, std::size_t l) { return j.row[l]; }
+// The j indices of a pair (one particle or one SIMD row) as doubles (exact below 2^53).
+inline double index_as_double(const detail::LaneIndex& j) { return double(j.j); }
+inline batch_d index_as_double(const detail::BatchIndex& j) {
+#if defined(__AVX512F__)
+  return batch_d(_mm512_cvtepi32_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.row))));
+#elif defined(__AVX__)
+  return batch_d(_mm256_cvtepi32_pd(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.row))));
+#else
+  alignas(64) double v[simd_width];
+  for (std::size_t l = 0; l < simd_width; ++l) v[l] = double(j.row[l]);
+  return batch_d::load_aligned(v);
+#endif
+}
 
 template <class T>
 inline constexpr std::size_t lanes_of = std::is_same_v<T, double> ? 1 : simd_width;
@@ -110,15 +118,13 @@ struct FickianShiftingPass {
   template <class T>
   struct Acc {
     T xi, yi, sx, sy;
-    std::array<double, lanes_of<T>> nearest_r2;
-    std::array<int32_t, lanes_of<T>> nearest;
+    T nearest_r2;  // per lane: r^2 of the nearest boundary neighbour so far (infinity: none)
+    T nearest;     // per lane: its index as a double (-1: none)
   };
   template <class T>
   Acc<T> start(int32_t i) const {
-    Acc<T> a{detail::load<T>(g.x + i), detail::load<T>(g.y + i), T(0.0), T(0.0), {}, {}};
-    a.nearest_r2.fill(std::numeric_limits<double>::infinity());
-    a.nearest.fill(-1);
-    return a;
+    return {detail::load<T>(g.x + i), detail::load<T>(g.y + i), T(0.0), T(0.0),
+            T(std::numeric_limits<double>::infinity()), T(-1.0)};
   }
   // The kinds of the lanes' j as doubles (the record field q when there are no records).
   static double kind_of(const uint8_t* kind, const detail::LaneIndex& j) { return double(kind[j.j]); }
@@ -136,34 +142,30 @@ struct FickianShiftingPass {
     const T weight = p.w * (T(1.0) + T(anti_pairing) * w_ratio2 * w_ratio2);
     a.sx += weight * p.dx;  // grad_i W_ij = F(r) r_ij
     a.sy += weight * p.dy;
-    // The nearest boundary neighbour within the support: most rows have none, so the lanes'
-    // kinds are tested first and the distances looked at only when one is a boundary particle.
-    constexpr std::size_t W = lanes_of<T>;
-    uint32_t boundary = lane_bits(kind_j != T(0.0));
-    if (boundary == 0) return;
-    alignas(64) double r2[W];
-    detail::store(r2, p.r2);
-    for (; boundary != 0; boundary &= boundary - 1) {
-      const auto l = std::size_t(std::countr_zero(boundary));
-      if (r2[l] < h2 && r2[l] < a.nearest_r2[l]) {
-        a.nearest_r2[l] = r2[l];
-        a.nearest[l] = lane_index(j, l);
-      }
-    }
+    // The nearest boundary neighbour within the support (the first in row order at equal r^2):
+    // most rows have none, so the lanes' kinds are tested first; a row with one updates every
+    // lane by selects, without a branch per lane (with many bodies such rows are frequent).
+    const auto boundary = kind_j != T(0.0);
+    if (lane_bits(boundary) == 0) return;
+    using detail::select;
+    const auto nearer = detail::both(boundary, detail::both(p.r2 < T(h2), p.r2 < a.nearest_r2));
+    a.nearest_r2 = select(nearer, p.r2, a.nearest_r2);
+    a.nearest = select(nearer, T(index_as_double(j)), a.nearest);
   }
   template <class T>
   void finish(const Acc<T>& a, int32_t i0) const {
     constexpr std::size_t W = lanes_of<T>;
-    alignas(64) double sx[W], sy[W];
+    alignas(64) double sx[W], sy[W], nearest[W];
     detail::store(sx, a.sx * T(minus_diffusivity));
     detail::store(sy, a.sy * T(minus_diffusivity));
+    detail::store(nearest, a.nearest);
     for (std::size_t l = 0; l < W; ++l) {
       const int32_t i = i0 + int32_t(l);
       if (i >= n_particles) break;
       if (kind[i] != 0) {  // boundary particles do not shift
         sx[l] = sy[l] = 0;
-      } else if (a.nearest[l] >= 0) {
-        limit_wallward_shift(*ctx, in->normal, in->min_wall_distance, i, a.nearest[l], sx[l], sy[l]);
+      } else if (nearest[l] >= 0) {
+        limit_wallward_shift(*ctx, in->normal, in->min_wall_distance, i, int32_t(nearest[l]), sx[l], sy[l]);
       }
       dr_x[i] = sx[l];
       dr_y[i] = sy[l];
