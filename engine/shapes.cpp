@@ -285,6 +285,11 @@ ConvexPolygon::ConvexPolygon(std::vector<Vec2> vertices) : vertices_(std::move(v
     j += cross(p, q) * (dot(p, p) + dot(p, q) + dot(q, q));
   }
   polar_moment_ = j / 12;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 a = vertices_[k], b = vertices_[(k + 1) % n];
+    side_normals_.push_back(unit({b.y - a.y, a.x - b.x}));
+    bounding_radius_ = std::max(bounding_radius_, norm(a));
+  }
 }
 
 double ConvexPolygon::perimeter() const {
@@ -300,7 +305,7 @@ SurfacePoint ConvexPolygon::closest_point(Vec2 p) const {
   SurfacePoint out;
   for (std::size_t k = 0; k < n; ++k) {
     const Vec2 a = vertices_[k], b = vertices_[(k + 1) % n];
-    const Vec2 edge_normal = unit({b.y - a.y, a.x - b.x});
+    const Vec2 edge_normal = side_normals_[k];
     if (dot(p - a, edge_normal) > 0) inside = false;
     const Vec2 q = nearest_on_segment(p, a, b);
     const double d = norm(p - q);
@@ -325,8 +330,7 @@ double ConvexPolygon::signed_distance(Vec2 local) const { return closest_point(l
 bool ConvexPolygon::contains(Vec2 p) const {
   const std::size_t n = vertices_.size();
   for (std::size_t k = 0; k < n; ++k) {
-    const Vec2 a = vertices_[k], b = vertices_[(k + 1) % n];
-    if (!(dot(p - a, unit({b.y - a.y, a.x - b.x})) < 0)) return false;
+    if (!(dot(p - vertices_[k], side_normals_[k]) < 0)) return false;
   }
   return true;
 }
@@ -346,18 +350,14 @@ SurfaceSamples ConvexPolygon::surface(double spacing) const {
   return polygon_surface(vertices_, spacing, first);
 }
 
-double ConvexPolygon::bounding_radius() const {
-  double r = 0;
-  for (const auto& v : vertices_) r = std::max(r, norm(v));
-  return r;
-}
 
 double ConvexPolygon::feature_size() const { return -signed_distance({0, 0}); }
 
 // ---- rectangle ----------------------------------------------------------------------------------
 
 Rectangle::Rectangle(double half_width, double half_height, double corner_radius)
-    : hx_(half_width), hy_(half_height), rc_(corner_radius) {
+    : hx_(half_width), hy_(half_height), rc_(corner_radius),
+      bounding_radius_(std::hypot(half_width - corner_radius, half_height - corner_radius) + corner_radius) {
   require_length("rectangle half-width", half_width);
   require_length("rectangle half-height", half_height);
   if (!(corner_radius >= 0) || !(corner_radius <= std::min(half_width, half_height))) {
@@ -379,7 +379,6 @@ double Rectangle::polar_moment_of_area() const {
 }
 
 double Rectangle::perimeter() const { return 4 * (hx_ - rc_) + 4 * (hy_ - rc_) + 2 * pi * rc_; }
-double Rectangle::bounding_radius() const { return std::hypot(hx_ - rc_, hy_ - rc_) + rc_; }
 
 SurfacePoint Rectangle::closest_point(Vec2 p) const {
   // Fold into the first quadrant: the right side (x = hx, |y| <= ey), the top side (y = hy,

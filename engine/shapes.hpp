@@ -72,13 +72,16 @@ class ConvexPolygon final : public BodyShape {
   // Each side in round(length / spacing) equal intervals (at least 1), the vertices included; a
   // vertex's sample carries the half intervals on both sides (body_shape.hpp).
   [[nodiscard]] SurfaceSamples surface(double spacing) const override;
-  [[nodiscard]] double bounding_radius() const override;
+  [[nodiscard]] double bounding_radius() const override { return bounding_radius_; }
   [[nodiscard]] double feature_size() const override;  // the distance from the centroid to the nearest side
 
  private:
   std::vector<Vec2> vertices_;
+  // Outward unit normal of side k (from vertex k to k + 1), and the largest |vertex|: kept, since
+  // the IB inside test and the set-up's fill ask for them at every particle.
+  std::vector<Vec2> side_normals_;
   Vec2 offset_{};
-  double area_ = 0, polar_moment_ = 0;
+  double area_ = 0, polar_moment_ = 0, bounding_radius_ = 0;
 };
 
 // A rectangle of half-widths hx (along the body's x) and hy, its corners rounded with radius
@@ -95,11 +98,11 @@ class Rectangle final : public BodyShape {
   // Sharp corners: as a polygon. Rounded: N = round(perimeter / spacing) points equally spaced in
   // arc length, the first at the top centre, normals and lengths as the ellipse's.
   [[nodiscard]] SurfaceSamples surface(double spacing) const override;
-  [[nodiscard]] double bounding_radius() const override;
+  [[nodiscard]] double bounding_radius() const override { return bounding_radius_; }
   [[nodiscard]] double feature_size() const override { return hx_ < hy_ ? hx_ : hy_; }
 
  private:
-  double hx_, hy_, rc_;
+  double hx_, hy_, rc_, bounding_radius_;
 };
 
 }  // namespace ibsph
