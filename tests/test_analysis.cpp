@@ -289,6 +289,28 @@ TEST_CASE("analysis: the falling cylinder's convergence study recovers the order
     CHECK(r.status == 1);
     CHECK_THAT(r.out, Catch::Contains("extrapolated peak 0.05715 m/s, +2.51% of 0.05575 (bound 1%)"));
   }
+  {
+    // --to limits the compared reference times; --landing compares by time and by gap. A run whose
+    // fall speed is the reference's, and whose height is that speed integrated from rest, is 0 %
+    // off at every landing time by both measures (up to the integrals' grids).
+    const fs::path exact = dir / "landing_exact";
+    fs::copy(out, exact, fs::copy_options::recursive);
+    edit_with_numpy(dir, "d = " + quoted(exact) + "\n"
+                         "ref = np.loadtxt(" + quoted(reference) + ", delimiter=',', comments='#', skiprows=9)\n"
+                         "t = np.union1d(np.arange(0, 0.8005, 1e-4), ref[:, 0])\n"
+                         "b = np.load(d + '/bodies.npy')\n"
+                         "new = np.zeros(len(t), b.dtype)\n"
+                         "new['t'] = t\n"
+                         "new['vy'] = np.interp(t, np.r_[0, ref[:, 0]], np.r_[0, ref[:, 1]])\n"
+                         "new['y'] = 0.04 + np.r_[0, np.cumsum(0.5 * (new['vy'][1:] + new['vy'][:-1]) * np.diff(t))]\n"
+                         "np.save(d + '/bodies.npy', new)\n");
+    const Result r = run(convergence + " " + quoted(exact) + " --to 0.7 --landing 0.65 --no-figures", dir / "c.log");
+    INFO(r.out);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("reference times from 0.05 s to 0.7 s: worst"));
+    CHECK_THAT(r.out, Catch::Contains("landing (gaps in R, speeds against the reference)"));
+    CHECK_THAT(r.out, Catch::Matches("[\\s\\S]*0\\.6546 +4\\.93\\d +4\\.93\\d +[+-]0\\.00% +[+-]0\\.0\\d% [\\s\\S]*"));
+  }
 }
 
 TEST_CASE("analysis: the Couette convergence study recovers the limit put into its runs and measures the wobble",

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Resolution and sound-speed study of the falling cylinder against Glowinski et al. (2001).
 
-Usage: convergence.py RUN_DIR [RUN_DIR ...] [--times T1,T2,...] [--png PATH] [--check]
+Usage: convergence.py RUN_DIR [RUN_DIR ...] [--times T1,T2,...] [--from T] [--to T] [--landing T]
+                      [--png PATH] [--check]
 
 The runs (output folders of the falling_cylinder case at several dx0 and sound speeds c, either
 method) are grouped by run.json's method and c, and by method and dx0. For each group it prints
@@ -11,7 +12,14 @@ the reference as (run - ref) / ref of the fall speed -v (positive: the run falls
     of each quantity from the three finest (Celik et al. 2008, scenarios/common/convergence.py);
   - over c (at least three sound speeds): the same in 1 / c, i.e. the incompressible limit.
 It also prints, for the finest run of each (method, c) group, the worst deviation over every
-reference time from --from (0.05 s) on, and where it is.
+reference time from --from (0.05 s) to --to (default: the last), and where it is.
+
+--landing T: for every run, each reference time from T on compared twice: at the same time, and
+at the same gap to the bottom wall, the reference's gap taken from its velocity integrated from
+rest at the run's start height (the digitised curve's error accumulates in that integral: a 1 %
+error of the plateau speed is 0.4 mm, a third of R, by the landing). A run that is ahead in its
+fall meets the wall earlier: the two comparisons tell a lead in position from a different
+deceleration at the same gap.
 
 Figures (into the first run's folder unless --png gives the prefix):
   falling_convergence.png   peak and v(t_k) deviations against dx0, with the extrapolated values
@@ -19,7 +27,7 @@ Figures (into the first run's folder unless --png gives the prefix):
 
 --check (issue bounds; 'off' skips one): the extrapolated peak within --peak-tol (0.01) of
 0.05575 m/s for every (method, c) group with three spacings, and the finest run of each such group
-within --v-tol (0.03) of the reference at every reference time from --from on.
+within --v-tol (0.03) of the reference at every reference time from --from to --to.
 """
 import os
 import sys
@@ -46,11 +54,15 @@ class Measured:
         b = run.bodies
         self.run, self.dx0, self.c, self.method = run, run.dx0, sound_speed(run), solid_label(run.case)
         self.t_end = float(b["t"][-1])
+        self.speed_series = -b["vy"]  # fall speed
         self.speed = {t: float(-np.interp(t, b["t"], b["vy"])) if t <= self.t_end else float("nan") for t in times}
         self.ref = {t: float(-np.interp(t, t_ref, v_ref)) for t in times}
         self.peak = float(np.max(-b["vy"]))
         self.peak_time = float(b["t"][np.argmax(-b["vy"])])
         self.reaches_peak = self.t_end >= float(t_ref[np.argmax(-v_ref)])
+        self.y, self.t = b["y"], b["t"]
+        self.radius = run.case["bodies"][0]["shape"]["radius_m"]
+        self.y0 = run.case["bodies"][0]["position_m"][1]
         covered = (t_ref >= b["t"][0]) & (t_ref <= self.t_end)
         self.t_cmp = t_ref[covered]
         self.dev_cmp = (-np.interp(self.t_cmp, b["t"], b["vy"]) + v_ref[covered]) / -v_ref[covered]
@@ -83,6 +95,36 @@ def study(title, rows, key, times, ref_at):
             if e is not None:
                 print(f"  v({t:g} s): {e.text('{:.5f}')}; against the reference {(e.value - ref_at[t]) / ref_at[t]:+.2%}")
     return out
+
+
+def reference_height(t_ref, v_ref, y0, t):
+    """The reference cylinder's centre height at times t: its velocity (linear between the points, from
+    rest at t = 0) integrated from y0."""
+    tt = np.concatenate([[0.0], t_ref])
+    vv = np.concatenate([[0.0], v_ref])
+    fine = np.linspace(0.0, tt[-1], 20001)
+    vf = np.interp(fine, tt, vv)
+    y = y0 + np.concatenate([[0.0], np.cumsum(0.5 * (vf[1:] + vf[:-1]) * np.diff(fine))])
+    return np.interp(t, fine, y)
+
+
+def landing(r, t_ref, v_ref, t_from):
+    """Prints the run's landing against the reference, at the same time and at the same gap."""
+    late = (t_ref >= t_from) & (t_ref <= r.t_end)
+    if not late.any():
+        return
+    print(f"\n{r.method}, c = {r.c:g} m/s, dx0 = {r.dx0:.3g} m: landing (gaps in R, speeds against the reference)")
+    print("  t [s]    ref gap  run gap  at t     at the ref's gap (the run there at t)")
+    gap_run = (r.y - r.radius) / r.radius
+    order = np.argsort(gap_run)
+    y_ref = reference_height(t_ref, v_ref, r.y0, t_ref[late])
+    for t, v, y in zip(t_ref[late], v_ref[late], y_ref):
+        g = (y - r.radius) / r.radius
+        v_t = np.interp(t, r.t, -np.asarray(r.speed_series))
+        v_g = np.interp(g, gap_run[order], -np.asarray(r.speed_series)[order])
+        t_g = np.interp(g, gap_run[order], r.t[order])
+        print(f"  {t:.4f}  {g:7.3f}  {np.interp(t, r.t, gap_run):7.3f}  {(v_t - v) / v:+7.2%}  "
+              f"{(v_g - v) / v:+8.2%} ({t_g:.4f} s)")
 
 
 def plot(groups, extrapolated, times, t_ref, v_ref, prefix):
@@ -139,6 +181,10 @@ def main():
                         help="comma-separated times of the fixed-time comparison [s]")
     parser.add_argument("--from", dest="t_from", type=float, default=0.05,
                         help="the finest runs are compared at every reference time from this on [s]")
+    parser.add_argument("--to", dest="t_to", type=float, default=float("inf"),
+                        help="... and up to this [s] (default: every reference time)")
+    parser.add_argument("--landing", type=float, default=None,
+                        help="compare each run's landing from this time on, by time and by gap [s]")
     parser.add_argument("--peak-tol", type=parse_bound, default=0.01, help="bound on the extrapolated peak")
     parser.add_argument("--v-tol", type=parse_bound, default=0.03, help="bound on the finest run's fall speed")
     parser.add_argument("--png", default=None, help="prefix of the figures (default: the first run's folder)")
@@ -154,10 +200,11 @@ def main():
     for name, rows in by_resolution.items():
         extrapolated[name] = study(f"{name}: over dx0", rows, lambda r: r.dx0, args.times, ref_at)
         finest = min(rows, key=lambda r: r.dx0)
-        later = finest.t_cmp >= args.t_from
+        later = (finest.t_cmp >= args.t_from) & (finest.t_cmp <= args.t_to)
         if later.any():
             worst = int(np.argmax(np.abs(finest.dev_cmp[later])))
-            print(f"  finest ({finest.dx0:.3g} m) at the {later.sum()} reference times from {args.t_from:g} s: worst "
+            print(f"  finest ({finest.dx0:.3g} m) at the {later.sum()} reference times from {args.t_from:g} s"
+                  f"{'' if np.isinf(args.t_to) else f' to {args.t_to:g} s'}: worst "
                   f"{finest.dev_cmp[later][worst]:+.2%} at t = {finest.t_cmp[later][worst]:.4f} s (run to "
                   f"{finest.t_end:.3f} s)")
         if args.check and len(rows) >= 3:
@@ -173,14 +220,19 @@ def main():
                 worst = int(np.argmax(np.abs(finest.dev_cmp[later])))
                 checker.require(not over.any(), f"{name}, dx0 = {finest.dx0:.3g} m: fall speed within "
                                 f"{args.v_tol:.0%} of the reference at {(~over).sum()} of the {later.sum()} reference "
-                                f"times from {args.t_from:g} s (worst {finest.dev_cmp[later][worst]:+.2%} at "
+                                f"times from {args.t_from:g} s{'' if np.isinf(args.t_to) else f' to {args.t_to:g} s'} (worst "
+                                f"{finest.dev_cmp[later][worst]:+.2%} at "
                                 f"t = {finest.t_cmp[later][worst]:.4f} s)")
-                if finest.t_end < t_ref[-1]:
+                if finest.t_end < min(t_ref[-1], args.t_to):
                     checker.require(False, f"{name}: the finest run ends at {finest.t_end:.3f} s, before the "
                                     f"reference's last time {t_ref[-1]:.3f} s")
 
     for name, rows in by_sound_speed.items():
         study(f"{name}: over the sound speed (extrapolated in 1 / c)", rows, lambda r: 1.0 / r.c, args.times, ref_at)
+
+    if args.landing is not None:
+        for r in measured:
+            landing(r, t_ref, v_ref, args.landing)
 
     if not args.no_figures:
         prefix = args.png if args.png is not None else os.path.join(measured[0].run.dir, "")
