@@ -19,7 +19,8 @@ at the same gap to the bottom wall, the reference's gap taken from its velocity 
 rest at the run's start height (the digitised curve's error accumulates in that integral: a 1 %
 error of the plateau speed is 0.4 mm, a third of R, by the landing). A run that is ahead in its
 fall meets the wall earlier: the two comparisons tell a lead in position from a different
-deceleration at the same gap.
+deceleration at the same gap. It also prints the run's fall distance beside that integral and
+beside a second, particle-method record of the centre's height (reference_zhang2019_y.csv).
 
 Figures (into the first run's folder unless --png gives the prefix):
   falling_convergence.png   peak and v(t_k) deviations against dx0, with the extrapolated values
@@ -108,6 +109,11 @@ def reference_height(t_ref, v_ref, y0, t):
     return np.interp(t, fine, y)
 
 
+def second_reference():
+    """(t, y) of the cylinder's centre by a second, particle-method result (reference_zhang2019_y.csv)."""
+    return load_reference_csv(os.path.join(HERE, "reference_zhang2019_y.csv"))
+
+
 def landing(r, t_ref, v_ref, t_from):
     """Prints the run's landing against the reference, at the same time and at the same gap."""
     late = (t_ref >= t_from) & (t_ref <= r.t_end)
@@ -125,6 +131,13 @@ def landing(r, t_ref, v_ref, t_from):
         t_g = np.interp(g, gap_run[order], r.t[order])
         print(f"  {t:.4f}  {g:7.3f}  {np.interp(t, r.t, gap_run):7.3f}  {(v_t - v) / v:+7.2%}  "
               f"{(v_g - v) / v:+8.2%} ({t_g:.4f} s)")
+    t2, y2 = second_reference()
+    late2 = (t2 >= t_from) & (t2 <= r.t_end)
+    if late2.any():
+        print("  the centre's fall from its start [mm]: t [s], the run, Glowinski's speed integrated, the second reference")
+        for t, y in zip(t2[late2], y2[late2]):
+            print(f"  {t:.4f}  {1e3 * (r.y0 - np.interp(t, r.t, r.y)):7.3f}  "
+                  f"{1e3 * (r.y0 - reference_height(t_ref, v_ref, r.y0, t)):7.3f}  {1e3 * (r.y0 - y):7.3f}")
 
 
 def plot(groups, extrapolated, times, t_ref, v_ref, prefix):
