@@ -10,8 +10,8 @@ the observed order p solves
 
 by fixed-point iteration from q = 0; the extrapolated value is f_ext = (r21^p f1 - f2) / (r21^p - 1)
 and the fine-grid convergence index GCI21 = 1.25 |(f1 - f2) / f1| / (r21^p - 1). With s < 0 the
-convergence is oscillatory: the procedure still gives numbers, but they are not an extrapolation,
-and `Extrapolation.monotone` says so.
+convergence is oscillatory: the procedure still gives numbers, but they are not an extrapolation;
+`Extrapolation.monotone` says so and its text gives only the three values' spread.
 
 The same functions serve any small parameter in place of h: for the weakly compressible sound-speed
 error, h = 1 / c (an error in Ma^2 shows as p = 2).
@@ -22,18 +22,21 @@ import math
 class Extrapolation:
     """The result of `three_grid`: order p, extrapolated value, GCI21 (relative), monotone flag."""
 
-    def __init__(self, order, value, gci, monotone, converged):
+    def __init__(self, order, value, gci, monotone, converged, spread=float("nan")):
         self.order = order
         self.value = value
         self.gci = gci
         self.monotone = monotone
         self.converged = converged
+        self.spread = spread  # (max - min) / |finest| of the three values
 
     def text(self, fmt="{:.5g}"):
+        if not self.monotone:
+            # The differences change sign: no trend to extrapolate, only the values' spread.
+            return f"oscillatory, no extrapolation: the three values within {self.spread:.2%} of the finest"
         if not self.converged:
             return "no observed order (the fixed point did not converge)"
-        kind = "" if self.monotone else ", oscillatory: not an extrapolation"
-        return f"extrapolated {fmt.format(self.value)}, observed order {self.order:.2f}, GCI {self.gci:.2%}{kind}"
+        return f"extrapolated {fmt.format(self.value)}, observed order {self.order:.2f}, GCI {self.gci:.2%}"
 
 
 def three_grid(h, f, iterations=200, tolerance=1e-12):
@@ -46,8 +49,9 @@ def three_grid(h, f, iterations=200, tolerance=1e-12):
         raise ValueError(f"spacings must be positive and distinct: {h1}, {h2}, {h3}")
     r21, r32 = h2 / h1, h3 / h2
     e21, e32 = f2 - f1, f3 - f2
+    spread = (max(f1, f2, f3) - min(f1, f2, f3)) / abs(f1) if f1 != 0 else float("nan")
     if e21 == 0 or e32 == 0:
-        return Extrapolation(float("nan"), f1, 0.0, True, False)
+        return Extrapolation(float("nan"), f1, 0.0, True, False, spread)
     s = 1.0 if e32 / e21 > 0 else -1.0
     ratio = math.log(abs(e32 / e21))
     p, converged = abs(ratio) / math.log(r21), False
@@ -61,11 +65,11 @@ def three_grid(h, f, iterations=200, tolerance=1e-12):
             break
         p = new
     if not converged or p == 0:
-        return Extrapolation(p, f1, float("nan"), s > 0, False)
+        return Extrapolation(p, f1, float("nan"), s > 0, False, spread)
     rp = r21 ** p
     value = (rp * f1 - f2) / (rp - 1)
     gci = 1.25 * abs((f1 - f2) / f1) / (rp - 1) if f1 != 0 else float("nan")
-    return Extrapolation(p, value, gci, s > 0, True)
+    return Extrapolation(p, value, gci, s > 0, True, spread)
 
 
 def two_grid(h, f, order):

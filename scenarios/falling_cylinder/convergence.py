@@ -87,14 +87,16 @@ def study(title, rows, key, times, ref_at):
     for t in times:
         out[t] = extrapolate_rows(rows, key, lambda r, t=t: r.speed[t])
     if any(e is not None for e in out.values()):
+        def against(e, ref, name):  # only an extrapolation is compared with the reference
+            return f"; against {name} {(e.value - ref) / ref:+.2%}" if e.monotone and e.converged else ""
+
         e = out["peak"]
         if e is not None:
-            dev = (e.value - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED
-            print(f"  peak: {e.text('{:.5f}')}; against Glowinski {dev:+.2%}")
+            print(f"  peak: {e.text('{:.5f}')}{against(e, REFERENCE_MAX_SPEED, 'Glowinski')}")
         for t in times:
             e = out[t]
             if e is not None:
-                print(f"  v({t:g} s): {e.text('{:.5f}')}; against the reference {(e.value - ref_at[t]) / ref_at[t]:+.2%}")
+                print(f"  v({t:g} s): {e.text('{:.5f}')}{against(e, ref_at[t], 'the reference')}")
     return out
 
 
@@ -150,7 +152,7 @@ def plot(groups, extrapolated, times, t_ref, v_ref, prefix):
         dx = [r.dx0 for r in rows if r.reaches_peak]
         axes[0].plot(dx, [100 * r.peak_dev() for r in rows if r.reaches_peak], "-" + markers[k % 7], label=name)
         e = extrapolated[name]["peak"]
-        if e is not None and e.converged:
+        if e is not None and e.converged and e.monotone:
             axes[0].plot([0], [100 * (e.value - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED], markers[k % 7],
                          mfc="none", ms=9, color=axes[0].lines[-1].get_color(),
                          label=f"{name}: extrapolated (p = {e.order:.2f})")
