@@ -129,7 +129,10 @@ void Simulation::set_time_step(double dmin, double vmax2) {
   double dt = dmin / umax;  // eq. 29, acoustic limit
   if (params_.mu > 0) dt = std::min(dt, params_.rho0 * dmin * dmin / params_.mu);  // viscous limit
   dt_ = params_.alpha * dt * params_.dt_factor;  // dt_factor: debug, 1 unless forced
-  if (!(dt_ > 0) || !std::isfinite(dt_) || time_ + dt_ == time_) refuse_time_step(vmax2);
+  // Two particles closer than a thousandth of the spacing have collided: the step would be so
+  // small that the run could not progress (at t = 0 any positive step still advances the clock).
+  if (!(dt_ > 0) || !std::isfinite(dt_) || time_ + dt_ == time_ || dmin < 1e-3 * params_.dx0)
+    refuse_time_step(vmax2);
 }
 
 std::string Simulation::describe_particle(int32_t i) const {
@@ -261,6 +264,22 @@ void Simulation::check_state() const {
       << (is_fluid(kind[i]) ? "fluid" : "boundary") << ") at (" << x[i] << ", " << y[i] << ") m has v = (" << vx[i]
       << ", " << vy[i] << ") m/s, rho = " << rho[i] << " kg/m^3";
   if (finite(i)) msg << " (|rho/rho0 - 1| = " << ratio(i) << " > " << bound << ")";
+  // With body particles (the direct method) no fluid belongs inside a body: one that got through
+  // the surface layer has no fluid neighbours there, and its density is the first thing to go.
+  if (finite(i) && is_fluid(kind[i]) && params_.body_method == BodyMethod::direct) {
+    const auto box = search_.periodic_box();
+    for (std::size_t k = 0; k < bodies_.size(); ++k) {
+      const auto& b = bodies_[k];
+      double dx = x[i] - b.state.position.x, dy = y[i] - b.state.position.y;
+      box.minimum_image(dx, dy);
+      const double depth = -b.shape->signed_distance(rotate({dx, dy}, -b.state.angle));
+      if (depth > 0) {
+        msg << "; it is inside body " << k << ", " << depth << " m (" << depth / params_.dx0
+            << " dx0) below the surface: fluid got through the body's particle layer";
+        break;
+      }
+    }
+  }
   // Two shapes closer than a spacing crush the particles between them: name them as the cause.
   if (!bodies_.empty()) {
     const SmallestGaps g = body_gaps();

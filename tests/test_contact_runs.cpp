@@ -205,3 +205,87 @@ TEST_CASE("contact runs: an ellipse landing tilted on the floor comes to rest ly
     CHECK(speed() < 0.01 * peak_speed);    // at rest
   }
 }
+
+TEST_CASE("contact runs: a fluid particle inside a body of particles is named in the blow-up report", "[contact]") {
+  // The direct method's body is a layer of particles; a fluid particle that gets through it (the
+  // coarse falling cylinder at c = 2 m/s, landing: docs/validation.md section 8) has no fluid
+  // around it and is the first to leave the density bound. Put one there by hand, with a density
+  // outside the bound, and the report must say where it is. With IB the fluid fills the body, so
+  // nothing is said there.
+  const std::string one_body = R"({
+    "fluid": {"density_kg_m3": 1000, "nu_m2_s": 1e-6, "sound_speed_m_s": 1},
+    "domain": {"x_m": [0, 0.01], "y_m": [0, 0.01]},
+    "walls": [{"type": "box"}],
+    "bodies": [{"shape": {"type": "circle", "radius_m": 0.002}, "density_kg_m3": 1000, "position_m": [0.005, 0.005],
+                "motion": "fixed"}],
+    "numerics": {"dx0_m": 2.5e-4},
+    "t_end_s": 0.01
+  })";
+  for (const std::string method : {"direct", "ib"}) {
+    INFO(method);
+    auto sim = build(one_body, method);
+    auto& store = sim->store();
+    const auto& core = sim->core_fields();
+    const auto x = store[core.x], y = store[core.y], rho = store[core.rho];
+    const auto kind = store[core.kind];
+    // The fluid particle nearest to (0.005, 0.0075), moved to 0.5 mm inside the circle's top.
+    int32_t pick = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int32_t i = 0; i < store.size(); ++i) {
+      const double d = std::hypot(x[i] - 0.005, y[i] - 0.0075);
+      if (kind[i] == static_cast<uint8_t>(ParticleKind::fluid) && d < best) best = d, pick = i;
+    }
+    REQUIRE(pick >= 0);
+    // 1 mm and a fraction of a spacing down: inside the circle, between the lattice sites (with
+    // IB the body is full of fluid particles, and one on top of another is refused, below).
+    const double dx0 = sim->parameters().dx0;
+    x[pick] += 0.41 * dx0;
+    y[pick] -= 0.001 + 0.37 * dx0;
+    rho[pick] = 300;
+    try {
+      sim->step();
+      FAIL("no blow-up reported");
+    } catch (const BlowUpError& e) {
+      std::printf("[contact runs] %s, fluid particle put inside the body: %s\n", method.c_str(), e.what());
+      if (method == "direct") {
+        CHECK_THAT(e.what(), Catch::Contains("it is inside body 0, "));
+        CHECK_THAT(e.what(), Catch::Contains(" dx0) below the surface"));
+        CHECK_THAT(e.what(), Catch::Contains("fluid got through the body's particle layer"));
+      } else {
+        CHECK_THAT(e.what(), !Catch::Contains("inside body"));
+      }
+    }
+  }
+}
+
+TEST_CASE("contact runs: particles on top of each other are refused before the first step", "[contact]") {
+  // A step from eq. 29 with two particles 1e-5 dx0 apart would be so small that the run could not
+  // progress: refused as bad input at step 0 (later it is a blow-up), naming both particles.
+  const std::string box = R"({
+    "fluid": {"density_kg_m3": 1000, "nu_m2_s": 1e-6, "sound_speed_m_s": 1},
+    "domain": {"x_m": [0, 0.005], "y_m": [0, 0.005]},
+    "walls": [{"type": "box"}],
+    "numerics": {"dx0_m": 2.5e-4},
+    "t_end_s": 0.01
+  })";
+  auto sim = build(box, "direct");
+  auto& store = sim->store();
+  const auto& core = sim->core_fields();
+  const auto x = store[core.x], y = store[core.y];
+  const auto kind = store[core.kind];
+  int32_t a = -1, b = -1;
+  for (int32_t i = 0; i < store.size() && b < 0; ++i) {
+    if (kind[i] != static_cast<uint8_t>(ParticleKind::fluid)) continue;
+    (a < 0 ? a : b) = i;
+  }
+  REQUIRE(b >= 0);
+  x[b] = x[a] + 1e-5 * sim->parameters().dx0;
+  y[b] = y[a];
+  try {
+    sim->step();
+    FAIL("two coincident particles were not refused");
+  } catch (const std::invalid_argument& e) {
+    std::printf("[contact runs] coincident particles: %s\n", e.what());
+    CHECK_THAT(e.what(), Catch::Contains("particles coincide"));
+  }
+}
