@@ -350,7 +350,6 @@ SurfaceSamples ConvexPolygon::surface(double spacing) const {
   return polygon_surface(vertices_, spacing, first);
 }
 
-
 double ConvexPolygon::feature_size() const { return -signed_distance({0, 0}); }
 
 // ---- rectangle ----------------------------------------------------------------------------------
