@@ -30,7 +30,19 @@ class Extrapolation:
         self.converged = converged
         self.spread = spread  # (max - min) / |finest| of the three values
 
+    # Below this observed order the extrapolation's distance from the finest value, 1 / (r^p - 1)
+    # times their difference, is many times that difference: no estimate.
+    min_order = 0.5
+
+    @property
+    def usable(self):
+        """Monotone, converged and of an order the extrapolation can stand on."""
+        return self.monotone and self.converged and self.order >= self.min_order
+
     def text(self, fmt="{:.5g}"):
+        if self.converged and self.monotone and self.order < self.min_order:
+            return (f"observed order {self.order:.2f} (below {self.min_order}): no extrapolation; the three values "
+                    f"within {self.spread:.2%} of the finest")
         if not self.monotone:
             # The differences change sign: no trend to extrapolate, only the values' spread.
             return f"oscillatory, no extrapolation: the three values within {self.spread:.2%} of the finest"

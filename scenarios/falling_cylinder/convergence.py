@@ -9,7 +9,8 @@ method) are grouped by run.json's method and c, and by method and dx0. For each 
 the peak fall speed and the fall speed at --times (default 0.05, 0.1, 0.2, 0.3 s), each against
 the reference as (run - ref) / ref of the fall speed -v (positive: the run falls faster), and
   - over dx0 (at least three spacings): the observed order and the Richardson-extrapolated value
-    of each quantity from the three finest (Celik et al. 2008, scenarios/common/convergence.py);
+    of each quantity from the three finest (Celik et al. 2008, scenarios/common/convergence.py;
+    none where the convergence is oscillatory or of an observed order below 0.5);
   - over c (at least three sound speeds): the same in 1 / c, i.e. the incompressible limit.
 It also prints, for the finest run of each (method, c) group, the worst deviation over every
 reference time from --from (0.05 s) to --to (default: the last), and where it is.
@@ -88,7 +89,7 @@ def study(title, rows, key, times, ref_at):
         out[t] = extrapolate_rows(rows, key, lambda r, t=t: r.speed[t])
     if any(e is not None for e in out.values()):
         def against(e, ref, name):  # only an extrapolation is compared with the reference
-            return f"; against {name} {(e.value - ref) / ref:+.2%}" if e.monotone and e.converged else ""
+            return f"; against {name} {(e.value - ref) / ref:+.2%}" if e.usable else ""
 
         e = out["peak"]
         if e is not None:
@@ -152,7 +153,7 @@ def plot(groups, extrapolated, times, t_ref, v_ref, prefix):
         dx = [r.dx0 for r in rows if r.reaches_peak]
         axes[0].plot(dx, [100 * r.peak_dev() for r in rows if r.reaches_peak], "-" + markers[k % 7], label=name)
         e = extrapolated[name]["peak"]
-        if e is not None and e.converged and e.monotone:
+        if e is not None and e.usable:
             axes[0].plot([0], [100 * (e.value - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED], markers[k % 7],
                          mfc="none", ms=9, color=axes[0].lines[-1].get_color(),
                          label=f"{name}: extrapolated (p = {e.order:.2f})")
@@ -225,7 +226,7 @@ def main():
         if args.check and len(rows) >= 3:
             e = extrapolated[name]["peak"]
             if args.peak_tol is not None:
-                ok = e is not None and e.converged and e.monotone
+                ok = e is not None and e.usable
                 dev = (e.value - REFERENCE_MAX_SPEED) / REFERENCE_MAX_SPEED if ok else float("nan")
                 checker.require(ok and abs(dev) <= args.peak_tol,
                                 f"{name}: extrapolated peak " + (f"{e.value:.5f} m/s, {dev:+.2%} of "
