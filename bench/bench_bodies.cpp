@@ -40,6 +40,11 @@ void BM_bodies_step(benchmark::State& state) {
   const double n = sim->store().size();
   state.SetLabel(method);
   state.counters["particles"] = n;
+  if (!sim->immersed_boundary().empty()) {
+    state.counters["markers"] = sim->immersed_boundary().marker_count();
+    state.counters["forced"] = sim->immersed_boundary().forced_count();
+    state.counters["ib_pairs"] = double(sim->immersed_boundary().interpolation_list().pairs());
+  }
   state.SetItemsProcessed(int64_t(state.iterations() * steps_per_iteration * n));
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(double(state.iterations()) * steps_per_iteration * n * 1e-9,

@@ -142,18 +142,13 @@ void ImmersedBoundary::build(const NeighbourSearch& search, std::span<const doub
   for_each_block_range(interp_.blocks(), [&](kernels::BlockRange range) {
     kernels::ib_pair_weights(pairs, search.periodic_box(), kernel, markers, rows, w_interp, range);
   });
-  // The spreading list's weights are the same numbers, copied by row (each row's own entries).
-  auto w_spread = spread_.weight();
-  const std::vector<int32_t>& t_begin = fill_;
+  // The spreading list's weights are the same numbers: W of the negated separation, which IEEE
+  // arithmetic gives to the bit (minimum image and distance are odd and even in it). Computing
+  // them is cheaper than gathering them through the transpose.
+  const kernels::IbPairList transposed = spread_.view();
+  const auto w_spread = spread_.weight();
   for_each_block_range(spread_.blocks(), [&](kernels::BlockRange range) {
-    const auto first = std::size_t(range.begin) * kernels::block_lanes;
-    const auto last = std::min(nr, std::size_t(range.end) * kernels::block_lanes);
-    for (std::size_t r = first; r < last; ++r) {
-      for (int32_t q = t_begin[r]; q < t_begin[r + 1]; ++q) {
-        w_spread[std::size_t(spread_.entry(int32_t(r), q - t_begin[r]))] =
-            w_interp[std::size_t(source_entry_[std::size_t(q)])];
-      }
-    }
+    kernels::ib_pair_weights(transposed, search.periodic_box(), kernel, rows, markers, w_spread, range);
   });
   find_inside(search.periodic_box(), x, y, bodies);
 }
@@ -234,24 +229,18 @@ void ImmersedBoundary::make_lists(const NeighbourSearch& search, std::span<const
     resize_zero(*v, pr);
   // The interpolation list (its weights are set by build() every step).
   interp_.assign(lane_begin_, entries_);
-  // The spreading list: the transpose (each row's markers in ascending order), and for each of its
-  // entries the interpolation entry whose weight it takes.
+  // The spreading list: the transpose (each row's markers in ascending order).
   fill_.assign(nr + 1, 0);
   for (const int32_t r : entries_) ++fill_[std::size_t(r) + 1];
   for (std::size_t r = 0; r < nr; ++r) fill_[r + 1] += fill_[r];
-  std::vector<int32_t>& t_begin = fill_;
-  std::vector<int32_t> pos(t_begin.begin(), t_begin.end() - 1);  // small: one entry per row
-  candidates_.assign(entries_.size(), 0);                          // transposed entries
-  source_entry_.assign(entries_.size(), 0);
+  std::vector<int32_t> pos(fill_.begin(), fill_.end() - 1);  // small: one entry per row
+  candidates_.assign(entries_.size(), 0);                   // transposed entries
   for (std::size_t k = 0; k < nm; ++k) {
     for (int32_t q = lane_begin_[k]; q < lane_begin_[k + 1]; ++q) {
-      const auto r = std::size_t(entries_[std::size_t(q)]);
-      const auto p = std::size_t(pos[r]++);
-      candidates_[p] = int32_t(k);
-      source_entry_[p] = int32_t(interp_.entry(int32_t(k), q - lane_begin_[k]));
+      candidates_[std::size_t(pos[std::size_t(entries_[std::size_t(q)])]++)] = int32_t(k);
     }
   }
-  spread_.assign(t_begin, candidates_);
+  spread_.assign(fill_, candidates_);
   hold_inside_candidates(search, x, y, kind, bodies, slack);
 }
 
@@ -335,6 +324,21 @@ void ImmersedBoundary::spread(kernels::LoopKind loop) {
 void ImmersedBoundary::run_interpolation_pass(kernels::LoopKind loop) { interpolate(loop); }
 void ImmersedBoundary::run_spreading_pass(kernels::LoopKind loop) { spread(loop); }
 
+ImmersedBoundary::Slip ImmersedBoundary::last_stage_slip() {
+  // row_vx_, row_vy_ hold the forced stage velocity and dvx_, dvy_ the targets of the last apply().
+  interpolate();
+  const auto nm = std::size_t(marker_count());
+  Slip slip;
+  double slip2 = 0;
+  for (std::size_t k = 0; k < nm; ++k) {
+    const double s2 = (vx_[k] - dvx_[k]) * (vx_[k] - dvx_[k]) + (vy_[k] - dvy_[k]) * (vy_[k] - dvy_[k]);
+    slip2 += s2;
+    slip.max = std::max(slip.max, std::sqrt(s2));
+  }
+  slip.rms = nm > 0 ? std::sqrt(slip2 / double(nm)) : 0.0;
+  return slip;
+}
+
 IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, std::span<double> ay,
                                       std::span<const IbTarget> targets, std::vector<RigidBody>& bodies) {
   IbStageTotals totals;
@@ -385,15 +389,6 @@ IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, s
       row_vy_[r] += in.dt * row_ay_[r];
     }
   }
-  // The no-slip error left on the forced stage velocity.
-  interpolate();
-  double slip2 = 0;
-  for (std::size_t k = 0; k < nm; ++k) {
-    const double s2 = (vx_[k] - dvx_[k]) * (vx_[k] - dvx_[k]) + (vy_[k] - dvy_[k]) * (vy_[k] - dvy_[k]);
-    slip2 += s2;
-    totals.max_slip = std::max(totals.max_slip, std::sqrt(s2));
-  }
-  totals.rms_slip = nm > 0 ? std::sqrt(slip2 / double(nm)) : 0.0;
   // The forcing joins the fluid acceleration (the stage update then gives eq. 24); the total on
   // the fluid is summed in row order.
 #pragma omp parallel for if (rows_parallel)

@@ -71,8 +71,6 @@ struct IbStageTotals {
   Vec2 on_fluid{};        // sum_j m_j (IB acceleration of j), over all sweeps [N/m]
   Vec2 on_bodies{};       // sum_k F_k over all markers and sweeps [N/m]
   double magnitude = 0;   // sum_k |F_k| over all markers and sweeps [N/m] (the scale of the two totals)
-  double max_slip = 0;    // max_k |V_k - V^d_k| of the forced stage velocity [m/s]
-  double rms_slip = 0;    // rms over markers of the same [m/s]
   int sweeps = 0;
   int64_t pairs = 0;      // marker-fluid pairs
 };
@@ -115,6 +113,15 @@ class ImmersedBoundary {
   // targets[b] is body b's target motion.
   IbStageTotals apply(const StageIn& in, std::span<double> ax, std::span<double> ay, std::span<const IbTarget> targets,
                       std::vector<RigidBody>& bodies);
+
+  // The no-slip error left by the last apply(): max and rms over markers of |V_k - V^d_k|, V_k
+  // interpolated from the forced stage velocity [m/s]. A diagnostic, on request: one more
+  // interpolation (as costly as a sweep's), which overwrites the interpolation outputs that the
+  // next apply() recomputes. Valid until the next build().
+  struct Slip {
+    double max = 0, rms = 0;
+  };
+  [[nodiscard]] Slip last_stage_slip();
 
   // ---- inspection (tests, bench) -----------------------------------------------------------
   // World positions at the last build.
@@ -164,7 +171,7 @@ class ImmersedBoundary {
   std::vector<int32_t> inside_begin_, inside_;
   std::vector<double> inside_rx_, inside_ry_;
   // Build scratch.
-  std::vector<int32_t> row_of_, candidates_, lane_begin_, entries_, fill_, source_entry_;
+  std::vector<int32_t> row_of_, candidates_, lane_begin_, entries_, fill_;
   std::vector<std::vector<int32_t>> thread_entries_;  // build(): each thread's share of the marker search
   struct alignas(64) InsideList {  // one body's inside search (a cache line of its own: threads fill them)
     std::vector<int32_t> candidates;  // held with the pair lists

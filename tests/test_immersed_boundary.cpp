@@ -531,7 +531,7 @@ class Stream {
     std::printf("[ib] %s: fixed body in a stream, L = %.3g m, %d sweep(s), t = %.3f s (%lld steps): marker slip max "
                 "%.3e, rms %.3e of U (engine, last corrector stage: %.3e); mean fluid u = %.4f U, drag %.3e N/m\n",
                 tag, sc_.L, sc_.sweeps, sim_->time(), static_cast<long long>(sim_->steps()), r.max_slip, r.rms_slip,
-                sim_->ib_stage_totals()[1].max_slip / sc_.U, r.mean_u / sc_.U, r.drag);
+                sim_->immersed_boundary().last_stage_slip().max / sc_.U, r.mean_u / sc_.U, r.drag);
     std::fflush(stdout);
     return r;
   }
