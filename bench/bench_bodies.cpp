@@ -35,8 +35,12 @@ void BM_bodies_step(benchmark::State& state) {
   const std::string method = state.range(1) ? "ib" : "direct";
   auto sim = make_sedimentation(int(state.range(0)), method);
   constexpr int steps_per_iteration = 10;
+  const int64_t steps0 = sim->steps(), builds0 = sim->neighbour_builds();
+  const int64_t ib_builds0 = sim->immersed_boundary().list_builds();
   for (auto _ : state)
     for (int k = 0; k < steps_per_iteration; ++k) sim->step();
+  const double steps = double(sim->steps() - steps0);
+  state.counters["rebuilds_per_step"] = double(sim->neighbour_builds() - builds0) / steps;
   const double n = sim->store().size();
   state.SetLabel(method);
   state.counters["particles"] = n;
@@ -44,6 +48,7 @@ void BM_bodies_step(benchmark::State& state) {
     state.counters["markers"] = sim->immersed_boundary().marker_count();
     state.counters["forced"] = sim->immersed_boundary().forced_count();
     state.counters["ib_pairs"] = double(sim->immersed_boundary().interpolation_list().pairs());
+    state.counters["ib_list_builds_per_step"] = double(sim->immersed_boundary().list_builds() - ib_builds0) / steps;
   }
   state.SetItemsProcessed(int64_t(state.iterations() * steps_per_iteration * n));
   state.counters["ns_per_particle_step"] =

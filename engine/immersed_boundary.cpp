@@ -151,6 +151,8 @@ void ImmersedBoundary::build(const NeighbourSearch& search, std::span<const doub
     kernels::ib_pair_weights(transposed, search.periodic_box(), kernel, rows, markers, w_spread, range);
   });
   find_inside(search.periodic_box(), x, y, bodies);
+  rows_have_mass_ = false;
+  last_sweep_pending_ = false;
 }
 
 void ImmersedBoundary::make_lists(const NeighbourSearch& search, std::span<const double> x, std::span<const double> y,
@@ -325,7 +327,15 @@ void ImmersedBoundary::run_interpolation_pass(kernels::LoopKind loop) { interpol
 void ImmersedBoundary::run_spreading_pass(kernels::LoopKind loop) { spread(loop); }
 
 ImmersedBoundary::Slip ImmersedBoundary::last_stage_slip() {
-  // row_vx_, row_vy_ hold the forced stage velocity and dvx_, dvy_ the targets of the last apply().
+  // The forced stage velocity: row_vx_, row_vy_ plus the last sweep's update (apply() leaves it
+  // to here); dvx_, dvy_ are the targets of the last apply().
+  if (last_sweep_pending_) {
+    for (std::size_t r = 0; r < row_fluid_.size(); ++r) {
+      row_vx_[r] += dt_ * row_ax_[r];
+      row_vy_[r] += dt_ * row_ay_[r];
+    }
+    last_sweep_pending_ = false;
+  }
   interpolate();
   const auto nm = std::size_t(marker_count());
   Slip slip;
@@ -341,12 +351,16 @@ ImmersedBoundary::Slip ImmersedBoundary::last_stage_slip() {
 
 IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, std::span<double> ay,
                                       std::span<const IbTarget> targets, std::vector<RigidBody>& bodies) {
+  if (in.sweeps < 1) throw std::invalid_argument("ImmersedBoundary::apply: sweeps must be >= 1");
   IbStageTotals totals;
   totals.sweeps = in.sweeps;
   totals.pairs = interp_.pairs();
   const auto nm = std::size_t(marker_count());
   const std::size_t nr = row_fluid_.size(), pm = mx_.size();
   const bool rows_parallel = int64_t(nr) >= min_particles_per_parallel_loop;
+  const bool rows_have_mass = rows_have_mass_;  // the masses are the same in both stages of a step
+  rows_have_mass_ = true;
+  dt_ = in.dt;
   // V*_j: the stage velocity without the body.
 #pragma omp parallel for if (rows_parallel)
   for (std::size_t r = 0; r < nr; ++r) {
@@ -354,7 +368,7 @@ IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, s
     row_vx_[r] = in.base_vx[j] + in.dt * ax[j];
     row_vy_[r] = in.base_vy[j] + in.dt * ay[j];
     row_volume_[r] = in.volume[j];
-    row_mass_[r] = in.mass[j];
+    if (!rows_have_mass) row_mass_[r] = in.mass[j];
     row_acc_x_[r] = 0;
     row_acc_y_[r] = 0;
   }
@@ -381,6 +395,7 @@ IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, s
       totals.magnitude += std::sqrt(fx_[k] * fx_[k] + fy_[k] * fy_[k]);  // a scale only: no hypot
     }
     spread();  // eqs. 22-23
+    if (sweep + 1 == in.sweeps) break;  // the last sweep's rows are finished below
 #pragma omp parallel for if (rows_parallel)
     for (std::size_t r = 0; r < nr; ++r) {  // eq. 24 on the stage velocity, for the next sweep
       row_acc_x_[r] += row_ax_[r];
@@ -389,14 +404,18 @@ IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, s
       row_vy_[r] += in.dt * row_ay_[r];
     }
   }
-  // The forcing joins the fluid acceleration (the stage update then gives eq. 24); the total on
-  // the fluid is summed in row order.
+  // The forcing (with the last sweep's) joins the fluid acceleration (the stage update then gives
+  // eq. 24); the total on the fluid is summed in row order. The stage velocity's last update is
+  // left to last_stage_slip(), its only reader.
 #pragma omp parallel for if (rows_parallel)
   for (std::size_t r = 0; r < nr; ++r) {
     const auto j = std::size_t(row_fluid_[r]);
+    row_acc_x_[r] += row_ax_[r];
+    row_acc_y_[r] += row_ay_[r];
     ax[j] += row_acc_x_[r];
     ay[j] += row_acc_y_[r];
   }
+  last_sweep_pending_ = in.sweeps > 0;
   for (std::size_t r = 0; r < nr; ++r) totals.on_fluid += row_mass_[r] * Vec2{row_acc_x_[r], row_acc_y_[r]};
   // Bodies, eqs. 18-19: markers, then the confined fluid with its total acceleration.
   std::vector<bool> has_markers(bodies.size(), false);

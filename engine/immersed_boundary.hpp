@@ -104,7 +104,7 @@ class ImmersedBoundary {
   struct StageIn {
     std::span<const double> base_vx, base_vy;  // the velocity the stage starts from (V^n) [m/s]
     std::span<const double> volume;            // omega = m / rho of this stage [m^2]
-    std::span<const double> mass;              // [kg/m]
+    std::span<const double> mass;              // [kg/m], the same in both stages of a step
     double dt = 0;                             // [s]
     int sweeps = 1;
   };
@@ -192,6 +192,9 @@ class ImmersedBoundary {
   std::vector<double> marker_reach_;  // each body's farthest marker from its centre [m]
   std::vector<Rotation> body_rotation_;  // each body's rotation at r^n, for its markers
   int64_t list_builds_ = 0;
+  bool rows_have_mass_ = false;      // row_mass_ gathered since build()
+  bool last_sweep_pending_ = false;  // row_vx_, row_vy_ lack the last sweep's update (last_stage_slip)
+  double dt_ = 0;                    // of the last apply()
 };
 
 }  // namespace ibsph
