@@ -44,12 +44,13 @@ void BM_bodies_step(benchmark::State& state) {
   const double n = sim->store().size();
   state.SetLabel(method);
   state.counters["particles"] = n;
-  if (!sim->immersed_boundary().empty()) {
-    state.counters["markers"] = sim->immersed_boundary().marker_count();
-    state.counters["forced"] = sim->immersed_boundary().forced_count();
-    state.counters["ib_pairs"] = double(sim->immersed_boundary().interpolation_list().pairs());
-    state.counters["ib_list_builds_per_step"] = double(sim->immersed_boundary().list_builds() - ib_builds0) / steps;
-  }
+  // The same counters for both methods (the CSV reporter needs every counter in every run): 0
+  // for the direct method.
+  const auto& ib = sim->immersed_boundary();
+  state.counters["markers"] = ib.marker_count();
+  state.counters["forced"] = ib.forced_count();
+  state.counters["ib_pairs"] = double(ib.interpolation_list().pairs());
+  state.counters["ib_list_builds_per_step"] = double(ib.list_builds() - ib_builds0) / steps;
   state.SetItemsProcessed(int64_t(state.iterations() * steps_per_iteration * n));
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(double(state.iterations()) * steps_per_iteration * n * 1e-9,
