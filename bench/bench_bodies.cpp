@@ -16,6 +16,7 @@
 #include "engine/case_reader.hpp"
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
+#include "kernels/wendland.hpp"
 
 namespace {
 
@@ -80,6 +81,29 @@ BENCHMARK(BM_bodies_pass)
     ->ArgsProduct({benchmark::CreateDenseRange(0, int64_t(Simulation::pipeline_passes().size()) - 1, 1), {1, 100},
                    {0, 1}, {2}})
     ->ArgNames({"pass", "bodies", "ib", "threads"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+
+// The IB build of a step (markers, weights, inside particles) with 1 and 100 bodies; made 1: the
+// pair lists made anew, as after a neighbour build; made 0: held, as on the other steps.
+void BM_bodies_ib_build(benchmark::State& state) {
+  set_threads(int(state.range(2)));
+  const bool make = state.range(1) != 0;
+  auto sim = make_sedimentation(int(state.range(0)), "ib");
+  const auto& st = sim->store();
+  const auto& f = sim->core_fields();
+  const kernels::WendlandQuintic kernel(sim->support_radius());
+  auto& ib = sim->immersed_boundary();
+  int64_t build = sim->neighbour_builds();
+  for (auto _ : state) {
+    if (make) ++build;  // a new neighbour build number: the lists cannot be held
+    ib.build(sim->search(), st[f.x], st[f.y], st[f.kind], st.size(), sim->bodies(), kernel, {build, 0.0});
+  }
+  state.counters["markers"] = ib.marker_count();
+}
+BENCHMARK(BM_bodies_ib_build)
+    ->ArgsProduct({{1, 100}, {0, 1}, {2}})
+    ->ArgNames({"bodies", "made", "threads"})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
