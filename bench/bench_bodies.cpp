@@ -6,7 +6,8 @@
 // markers), the rigid-body update and the contact broad and narrow phases; the ratio of the two
 // ns_per_particle_step figures is the measure (compare within one run: the machine drifts).
 // BM_bodies_pass times each pass of the stage pipeline alone, in ns per particle, to show where
-// the difference goes.
+// the difference goes; the passes run as in a corrector stage (after a whole step), so the body
+// force pass keeps the step's contact forces (they are made in the predictor).
 #include <benchmark/benchmark.h>
 
 #include <memory>

@@ -14,10 +14,18 @@ Vec2 unit(Vec2 v) {
   return n > 0 ? (1.0 / n) * v : Vec2{1, 0};
 }
 
-// A body's support point in the world frame (b shifted by `image`).
-Vec2 world_support(const RigidBody& b, Vec2 direction, Vec2 image) {
-  return b.state.position + image + rotate(b.shape->support(rotate(direction, -b.state.angle)), b.state.angle);
-}
+// A body's support point in the world frame (b shifted by `image`), with its rotation to and from
+// the body frame taken once per body pair (GJK asks for many support points).
+struct WorldSupport {
+  const RigidBody& body;
+  Vec2 image;
+  Rotation to_body, to_world;
+  WorldSupport(const RigidBody& b, Vec2 shift)
+      : body(b), image(shift), to_body(-b.state.angle), to_world(b.state.angle) {}
+  Vec2 operator()(Vec2 direction) const {
+    return body.state.position + image + to_world(body.shape->support(to_body(direction)));
+  }
+};
 
 // The point of the simplex (1 to 3 points of the Minkowski difference) closest to the origin, with
 // its barycentric weights; the simplex is reduced to the points that carry it.
@@ -125,10 +133,9 @@ ContactGeometry body_plane_contact(const RigidBody& body, const ContactPlane& pl
 
 ContactGeometry body_body_contact(const RigidBody& a, const RigidBody& b, Vec2 image) {
   ContactGeometry g;
-  const auto sa = [&](Vec2 d) { return world_support(a, d, {}); };
-  const auto sb = [&](Vec2 d) { return world_support(b, d, image); };
+  const WorldSupport sa(a, {}), sb(b, image);
   const Vec2 cb = b.state.position + image;
-  const ClosestPoints c = gjk_closest_points(sa, sb, a.state.position, cb);
+  const ClosestPoints c = gjk_closest_points(std::cref(sa), std::cref(sb), a.state.position, cb);
   if (c.distance > 0) {
     g.gap = c.distance;
     g.point_a = c.on_a;

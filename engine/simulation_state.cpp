@@ -228,6 +228,7 @@ void Simulation::load_state(CheckpointReader& in) {
   force_rebuild_ = false;
   neighbour_builds_ = neighbour_builds;
   ib_.drop_lists();  // they belong to the particles before the restore
+  contact_step_ = -1;  // the restored bodies get their contact forces at the next stage
 }
 
 }  // namespace ibsph

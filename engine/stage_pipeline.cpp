@@ -121,14 +121,19 @@ void Simulation::pass_body_forces() {
   // (docs/method.md §8.4). Then the body accelerations (eqs. 14-15).
   if (bodies_.empty()) return;
   if (params_.body_method == BodyMethod::direct) direct_body_forces();
-  for (auto& b : bodies_) {
-    b.contact_force = {};
-    b.contact_torque = 0;
+  // The contact forces depend on the bodies' positions alone, held at r^n through both stages
+  // (§10.3): the corrector keeps those of its step's predictor.
+  if (current_stage_ == Stage::predictor || contact_step_ != steps_) {
+    for (auto& b : bodies_) {
+      b.contact_force = {};
+      b.contact_torque = 0;
+    }
+    const ContactParameters contact{params_.contact_range_dx0 * params_.dx0, params_.contact_force_net_weights,
+                                    params_.contact_force_N_m, params_.gravity, params_.rho0,
+                                    {domain_.x_min, domain_.y_min}};
+    add_contact_forces(bodies_, contact_planes_, contact, search_.periodic_box());
+    contact_step_ = steps_;
   }
-  const ContactParameters contact{params_.contact_range_dx0 * params_.dx0, params_.contact_force_net_weights,
-                                  params_.contact_force_N_m, params_.gravity, params_.rho0,
-                                  {domain_.x_min, domain_.y_min}};
-  add_contact_forces(bodies_, contact_planes_, contact, search_.periodic_box());
   const double t_next = time_ + dt_;
   for (auto& b : bodies_) {
     if (b.prescribed()) {  // the motion's own acceleration at t^{n+1} (docs/method.md §8.5)
