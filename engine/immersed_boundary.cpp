@@ -220,7 +220,16 @@ void ImmersedBoundary::make_lists(const NeighbourSearch& search, std::span<const
       row_fluid_.push_back(j);
     }
   }
-  std::sort(row_fluid_.begin(), row_fluid_.end());
+  // In ascending order: a scan of the marks when the rows are many (with many bodies more than
+  // half the fluid; the sort took a quarter of the lists' making there), else a sort.
+  if (row_fluid_.size() * 16 > std::size_t(n)) {
+    row_fluid_.clear();
+    for (int32_t j = 0; j < n; ++j) {
+      if (row_of_[std::size_t(j)] == -2) row_fluid_.push_back(j);
+    }
+  } else {
+    std::sort(row_fluid_.begin(), row_fluid_.end());
+  }
   const auto nr = row_fluid_.size();
   for (std::size_t r = 0; r < nr; ++r) row_of_[std::size_t(row_fluid_[r])] = int32_t(r);
   for (auto& e : entries_) e = row_of_[std::size_t(e)];
