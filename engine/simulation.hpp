@@ -219,6 +219,8 @@ class Simulation {
   // for: v_x, P or the kind), into pair_records_.
   template <class Q>
   [[nodiscard]] kernels::PairContext pair_context_with_records(std::span<Q> q);
+  // pair_context() with the records as they are (the caller knows they are current).
+  [[nodiscard]] kernels::PairContext pair_context_with_packed_records() const;
 
   // ---- a step (time_stepping.cpp) ----
   // Lists (and the IB pairs) for the step; true if they were built here. Leaves dt alone.
@@ -298,6 +300,10 @@ class Simulation {
   FieldId<double> p_lagged_;                           // p before the boundary-pressure pass (eq. 13)
   FieldId<double> shift_x_, shift_y_;                  // shifting displacement
   aligned_vector<double> pair_records_;                // (x, y, omega, q) per particle, see pair_context_with_records
+  // The stage runs (run_stage and run_pass count them), and the one whose pressure gradient pass
+  // packed the pressure records: its pressure second derivatives pass reuses them (P, x, y and
+  // omega do not change between the two passes).
+  int64_t stage_runs_ = 0, pressure_records_run_ = -1;
 
   // Carried from one step to the next, like the state fields and the bodies: whatever is added
   // here must be saved and restored by save_state / load_state.

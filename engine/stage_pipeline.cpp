@@ -46,6 +46,7 @@ std::vector<std::string_view> Simulation::pipeline_passes() {
 
 void Simulation::run_pass(std::string_view name) {
   if (!prepared_) prepare_step();
+  ++stage_runs_;  // a pass alone packs its own records
   for (const auto& pass : stage_pipeline()) {
     if (pass.name == name) return (this->*pass.run)();
   }
@@ -58,6 +59,7 @@ void Simulation::run_pass(std::string_view name) {
 
 void Simulation::run_stage(Stage stage) {
   current_stage_ = stage;
+  ++stage_runs_;
   for (const auto& pass : stage_pipeline()) (this->*pass.run)();
   update_stage(stage);
 }
@@ -75,6 +77,11 @@ kernels::PairContext Simulation::pair_context_with_records(std::span<Q> q) {
   for_each_block_range(ctx.blocks.n_blocks(),
                        [&](kernels::BlockRange r) { kernels::pack_pair_records(ctx, q, pair_records_, r); });
   ctx.records = std::span<const double>(pair_records_.data(), size);
+  return ctx;
+}
+kernels::PairContext Simulation::pair_context_with_packed_records() const {
+  kernels::PairContext ctx = pair_context();
+  ctx.records = std::span<const double>(pair_records_.data(), 4 * std::size_t(ctx.blocks.n_blocks()) * kernels::block_lanes);
   return ctx;
 }
 // The shifting step packs the particle kind.
@@ -281,6 +288,7 @@ void Simulation::pass_boundary_pressure() {
 
 void Simulation::pass_pressure_gradient() {
   const auto ctx = pair_context_with_records(store_[core_.p]);
+  pressure_records_run_ = stage_runs_;
   const kernels::SymTensorIn b{store_[bxx_], store_[bxy_], store_[byy_]};
   const kernels::PressureIn pr{store_[core_.p], store_[core_.rho]};
   const kernels::VectorOut g{store_[gx_], store_[gy_]};
@@ -289,7 +297,8 @@ void Simulation::pass_pressure_gradient() {
 }
 
 void Simulation::pass_pressure_second_derivatives() {
-  const auto ctx = pair_context_with_records(store_[core_.p]);
+  const auto ctx = pressure_records_run_ == stage_runs_ ? pair_context_with_packed_records()
+                                                        : pair_context_with_records(store_[core_.p]);
   const kernels::SymTensorIn b{store_[bxx_], store_[bxy_], store_[byy_]};
   const kernels::SymTensorIn bh{store_[bhxx_], store_[bhxy_], store_[bhyy_]};
   const kernels::PressureIn pr{store_[core_.p], store_[core_.rho]};
