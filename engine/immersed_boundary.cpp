@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "engine/parallel.hpp"
 
@@ -71,6 +72,16 @@ kernels::IbPairList IbBlockList::view() const {
 
 void ImmersedBoundary::add_markers(int32_t body, const SurfaceSamples& surface) {
   if (body < 0) throw std::invalid_argument("ImmersedBoundary::add_markers: negative body index");
+  // Each body's markers are one contiguous range, in the order given (the force sums run over it).
+  if (marker_range_.size() <= std::size_t(body)) marker_range_.resize(std::size_t(body) + 1, {0, 0});
+  auto& range = marker_range_[std::size_t(body)];
+  const auto first = static_cast<int32_t>(body_.size());
+  if (range.end > range.begin && range.end != first) {
+    throw std::invalid_argument("ImmersedBoundary::add_markers: body " + std::to_string(body) +
+                                " already has markers that are not the last ones added");
+  }
+  if (range.end == range.begin) range.begin = first;
+  range.end = first + static_cast<int32_t>(surface.points.size());
   for (std::size_t k = 0; k < surface.points.size(); ++k) {
     body_.push_back(body);
     local_x_.push_back(surface.points[k].x);
@@ -416,41 +427,49 @@ IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, s
   // The forcing (with the last sweep's) joins the fluid acceleration (the stage update then gives
   // eq. 24); the total on the fluid is summed in row order. The stage velocity's last update is
   // left to last_stage_slip(), its only reader.
-#pragma omp parallel for if (rows_parallel)
-  for (std::size_t r = 0; r < nr; ++r) {
-    const auto j = std::size_t(row_fluid_[r]);
-    row_acc_x_[r] += row_ax_[r];
-    row_acc_y_[r] += row_ay_[r];
-    ax[j] += row_acc_x_[r];
-    ay[j] += row_acc_y_[r];
+  const auto chunks = int32_t((nr + sum_chunk - 1) / sum_chunk);
+  on_fluid_chunk_.assign(std::size_t(chunks), Vec2{});
+#pragma omp parallel for schedule(static) if (rows_parallel)
+  for (int32_t c = 0; c < chunks; ++c) {
+    Vec2 on_fluid{};
+    const std::size_t end = std::min(nr, std::size_t(c + 1) * sum_chunk);
+    for (std::size_t r = std::size_t(c) * sum_chunk; r < end; ++r) {
+      const auto j = std::size_t(row_fluid_[r]);
+      row_acc_x_[r] += row_ax_[r];
+      row_acc_y_[r] += row_ay_[r];
+      ax[j] += row_acc_x_[r];
+      ay[j] += row_acc_y_[r];
+      on_fluid += row_mass_[r] * Vec2{row_acc_x_[r], row_acc_y_[r]};
+    }
+    on_fluid_chunk_[std::size_t(c)] = on_fluid;
   }
+  for (const Vec2 f : on_fluid_chunk_) totals.on_fluid += f;  // fixed chunks: the same on any thread count
   last_sweep_pending_ = in.sweeps > 0;
-  for (std::size_t r = 0; r < nr; ++r) totals.on_fluid += row_mass_[r] * Vec2{row_acc_x_[r], row_acc_y_[r]};
-  // Bodies, eqs. 18-19: markers, then the confined fluid with its total acceleration.
-  std::vector<bool> has_markers(bodies.size(), false);
-  for (std::size_t k = 0; k < nm; ++k) has_markers[std::size_t(body_[k])] = true;
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    if (!has_markers[b]) continue;
-    bodies[b].force = {};
-    bodies[b].torque = 0;
-  }
-  for (std::size_t k = 0; k < nm; ++k) {
-    auto& b = bodies[std::size_t(body_[k])];
-    const Vec2 f{fx_sum_[k], fy_sum_[k]};
-    totals.on_bodies += f;
-    b.force += f;
-    b.torque += cross({rx_[k], ry_[k]}, f);
-  }
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    if (!has_markers[b]) continue;
-    auto& body = bodies[b];
-    for (int32_t q = inside_begin_[b]; q < inside_begin_[b + 1]; ++q) {
+  // Bodies, eqs. 18-19: each body's markers in order, then its confined fluid with its total
+  // acceleration; the bodies apart (on the threads when they are many).
+  const auto nb = static_cast<int32_t>(std::min(bodies.size(), marker_range_.size()));
+  on_bodies_of_.assign(std::size_t(nb), Vec2{});
+#pragma omp parallel for schedule(dynamic, 4) if (nb >= min_bodies_per_parallel_search)
+  for (int32_t b = 0; b < nb; ++b) {
+    const kernels::BlockRange markers = marker_range_[std::size_t(b)];
+    if (markers.end == markers.begin) continue;
+    auto& body = bodies[std::size_t(b)];
+    body.force = {};
+    body.torque = 0;
+    for (auto k = std::size_t(markers.begin); k < std::size_t(markers.end); ++k) {
+      const Vec2 f{fx_sum_[k], fy_sum_[k]};
+      body.force += f;
+      body.torque += cross({rx_[k], ry_[k]}, f);
+    }
+    on_bodies_of_[std::size_t(b)] = body.force;
+    for (int32_t q = inside_begin_[std::size_t(b)]; q < inside_begin_[std::size_t(b) + 1]; ++q) {
       const auto i = std::size_t(inside_[std::size_t(q)]);
       const Vec2 f = in.mass[i] * Vec2{ax[i], ay[i]};
       body.force += f;
       body.torque += cross({inside_rx_[std::size_t(q)], inside_ry_[std::size_t(q)]}, f);
     }
   }
+  for (const Vec2 f : on_bodies_of_) totals.on_bodies += f;
   return totals;
 }
 

@@ -156,6 +156,7 @@ class ImmersedBoundary {
 
   // Markers (padded to whole blocks where the passes read or write them).
   std::vector<int32_t> body_;
+  std::vector<kernels::BlockRange> marker_range_;  // each body's markers [begin, end)
   std::vector<double> local_x_, local_y_, ds_;
   aligned_vector<double> mx_, my_, rx_, ry_;            // world position and R_k = position - centre at r^n
   aligned_vector<double> dvx_, dvy_;                    // V^d_k
@@ -192,6 +193,7 @@ class ImmersedBoundary {
   std::vector<double> marker_reach_;  // each body's farthest marker from its centre [m]
   std::vector<Rotation> body_rotation_;  // each body's rotation at r^n, for its markers
   int64_t list_builds_ = 0;
+  std::vector<Vec2> on_fluid_chunk_, on_bodies_of_;  // apply(): the totals' parts, in a fixed order
   bool rows_have_mass_ = false;      // row_mass_ gathered since build()
   bool last_sweep_pending_ = false;  // row_vx_, row_vy_ lack the last sweep's update (last_stage_slip)
   double dt_ = 0;                    // of the last apply()

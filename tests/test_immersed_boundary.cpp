@@ -445,6 +445,19 @@ TEST_CASE("ib: results do not depend on the thread count", "[ib]") {
   CHECK(result[0].position.y == result[1].position.y);
 }
 
+TEST_CASE("ib: a body's markers are one contiguous range: adding more after another body's is refused", "[ib]") {
+  // The force sums of apply() run over each body's markers as one range, in the order added.
+  ImmersedBoundary ib;
+  const auto surface = Circle(1e-3).surface(2.5e-4);
+  ib.add_markers(0, surface);
+  ib.add_markers(0, surface);  // right after its own: the range grows
+  ib.add_markers(1, surface);
+  CHECK(ib.marker_count() == int32_t(3 * surface.points.size()));
+  CHECK_THROWS_AS(ib.add_markers(0, surface), std::invalid_argument);
+  CHECK(ib.marker_count() == int32_t(3 * surface.points.size()));  // nothing added
+  CHECK_THROWS_AS(ib.add_markers(-1, surface), std::invalid_argument);
+}
+
 TEST_CASE("ib: a neutrally buoyant body in fluid at rest, g = 0, stays at rest", "[ib]") {
   Stopwatch clock;
   BoxCase bc;
