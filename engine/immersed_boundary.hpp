@@ -23,9 +23,11 @@
 //   f_b = sum_k F_k + sum_{i inside} m_i dV_i/dt,
 //   m_b = sum_k R_k x F_k + sum_{i inside} m_i R_i x dV_i/dt           (eqs. 18-19)
 // with dV_i/dt the total acceleration of the inside particle in this stage (rates + forcing).
-// Every sum has one owner and one order (a marker's or a row's over its list; the totals over
-// markers, rows and inside particles on one thread by index), so results are the same on any
-// thread count; the passes run on the threads in chunks of blocks when there are many markers.
+// Every sum has one owner and one order (a marker's or a row's over its list; a body's force over
+// its markers, then its inside particles, by index; the diagnostic totals over fixed chunks of
+// rows and over bodies, in order), so results are the same on any thread count; the passes run
+// on the threads in chunks of blocks when there are many markers, the body sums when there are
+// many bodies.
 #include <cstdint>
 #include <span>
 #include <vector>
