@@ -141,6 +141,7 @@ void ImmersedBoundary::build(const NeighbourSearch& search, std::span<const doub
   // Every step: the rows' positions, the weights W_kj at r^n (zero for a held pair beyond the
   // support), and the inside particles.
   const std::size_t nr = row_fluid_.size();
+#pragma omp parallel for schedule(static) if (int64_t(nr) >= min_particles_per_parallel_loop)
   for (std::size_t r = 0; r < nr; ++r) {
     row_x_[r] = x[std::size_t(row_fluid_[r])];
     row_y_[r] = y[std::size_t(row_fluid_[r])];
