@@ -15,20 +15,24 @@ filter=$1
 rounds=$2
 shift 2
 python=/usr/bin/python3
-out=$(mktemp)
-trap 'rm -f "$out"' EXIT
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+# JSON, not CSV: Google Benchmark's CSV reporter aborts when the selected benchmarks do not all
+# have the same counters.
 for ((k = 0; k < rounds; k++)); do
   for b in "$@"; do
-    "$b" --benchmark_filter="$filter" --benchmark_min_time=0.3 --benchmark_format=csv 2>/dev/null |
-      grep '^"' | awk -F, -v b="$(basename "$b")" '{print b, $1, $3}' >> "$out"
+    "$b" --benchmark_filter="$filter" --benchmark_min_time=0.3 --benchmark_format=json \
+      > "$out/$(printf %03d "$k")_$(basename "$b").json" 2>/dev/null
   done
 done
 "$python" - "$out" <<'PY'
-import collections, statistics, sys
+import collections, glob, json, os, statistics, sys
 times = collections.defaultdict(list)
-for line in open(sys.argv[1]):
-    binary, name, t = line.split()
-    times[(name.strip('"'), binary)].append(float(t))
+for path in sorted(glob.glob(os.path.join(sys.argv[1], "*.json"))):
+    binary = os.path.basename(path)[4:-5]
+    for b in json.load(open(path))["benchmarks"]:
+        if b.get("run_type", "iteration") == "iteration":
+            times[(b["name"], binary)].append(float(b["real_time"]))
 for (name, binary), v in sorted(times.items()):
     rounds = " ".join(f"{t:.3f}" for t in v)
     print(f"{name:60s} {binary:20s} min {min(v):9.3f} median {statistics.median(v):9.3f} (n={len(v)}; rounds {rounds})")
