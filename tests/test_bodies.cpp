@@ -1,14 +1,19 @@
 // Rigid bodies with the direct boundary treatment: the circle's surface ring, and a body at rest in
 // fluid at rest staying at rest (its companion that fails without coupling: tests/test_coupling.cpp;
-// the contact forces: tests/test_contact.cpp).
+// the contact forces: tests/test_contact.cpp); and a hundred bodies giving the same bits on 1 and 2
+// threads by both methods.
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 #include <memory>
 #include <numbers>
 
 #include <catch2/catch.hpp>
 
 #include "engine/case_builder.hpp"
+#include "engine/case_reader.hpp"
+#include "engine/parallel.hpp"
 #include "engine/shapes.hpp"
 #include "engine/simulation.hpp"
 #include "engine/rigid_body.hpp"
@@ -96,5 +101,39 @@ TEST_CASE("a body of any shape at rest in fluid at rest stays at rest, sharp cor
     CHECK(norm(body.state.velocity) < 1e-12);
     CHECK(std::abs(body.state.angular_velocity) * shape->bounding_radius() < 1e-12);
     CHECK(sim.monitor().max_speed < 1e-12);
+  }
+}
+
+TEST_CASE("a hundred bodies: 1 and 2 threads give the same bits, both methods", "[bodies][threads]") {
+  // scenarios/sedimentation_box (100 bodies of four shapes): with this many bodies the IB marker
+  // search, the inside searches and the body force sums run on the threads, one body or one
+  // marker share per thread, and must still give the serial order's bits.
+  const int threads_before = ibsph::max_threads();
+  for (const std::string method : {"direct", "ib"}) {
+    INFO(method);
+    std::vector<std::vector<double>> result;
+    for (const int threads : {1, 2}) {
+      ibsph::set_threads(threads);
+      json c = load_case_file(std::string(IBSPH_SOURCE_DIR) + "/scenarios/sedimentation_box/case.json");
+      set_path(c, "solid.method", method);
+      auto sim = build_simulation(read_case(c, "sedimentation_box"));
+      for (int s = 0; s < 20; ++s) sim->step();
+      std::vector<double> state;
+      for (const auto& b : sim->bodies()) {
+        state.insert(state.end(), {b.state.position.x, b.state.position.y, b.state.angle, b.state.velocity.x,
+                                   b.state.velocity.y, b.state.angular_velocity, b.force.x, b.force.y, b.torque});
+      }
+      const auto& st = sim->store();
+      const auto& f = sim->core_fields();
+      for (int32_t i = 0; i < st.size(); ++i) state.insert(state.end(), {st[f.x][i], st[f.vx][i], st[f.rho][i]});
+      result.push_back(std::move(state));
+    }
+    ibsph::set_threads(threads_before);
+    REQUIRE(result[0].size() == result[1].size());
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < result[0].size(); ++k) differ += result[0][k] != result[1][k];
+    std::printf("[bodies] 100 bodies, %s, 20 steps: %zu of %zu values differ between 1 and 2 threads\n", method.c_str(),
+                differ, result[0].size());
+    CHECK(differ == 0);
   }
 }
