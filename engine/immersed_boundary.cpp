@@ -426,8 +426,8 @@ IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, s
     }
   }
   // The forcing (with the last sweep's) joins the fluid acceleration (the stage update then gives
-  // eq. 24); the total on the fluid is summed in row order. The stage velocity's last update is
-  // left to last_stage_slip(), its only reader.
+  // eq. 24); the total on the fluid is summed in fixed chunks of rows, in order. The stage
+  // velocity's last update is left to last_stage_slip(), its only reader.
   const auto chunks = int32_t((nr + sum_chunk - 1) / sum_chunk);
   on_fluid_chunk_.assign(std::size_t(chunks), Vec2{});
 #pragma omp parallel for schedule(static) if (rows_parallel)
@@ -445,7 +445,7 @@ IbStageTotals ImmersedBoundary::apply(const StageIn& in, std::span<double> ax, s
     on_fluid_chunk_[std::size_t(c)] = on_fluid;
   }
   for (const Vec2 f : on_fluid_chunk_) totals.on_fluid += f;  // fixed chunks: the same on any thread count
-  last_sweep_pending_ = in.sweeps > 0;
+  last_sweep_pending_ = true;
   // Bodies, eqs. 18-19: each body's markers in order, then its confined fluid with its total
   // acceleration; the bodies apart (on the threads when they are many).
   const auto nb = static_cast<int32_t>(std::min(bodies.size(), marker_range_.size()));
