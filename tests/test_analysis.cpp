@@ -366,7 +366,7 @@ TEST_CASE("analysis: the Couette convergence study recovers the limit put into i
     INFO(r.out);
     CHECK(r.status == 0);
     CHECK_THAT(r.out, Catch::Contains("extrapolated curve: max |y - y_ref| / H = 0.0000"));
-    CHECK_THAT(r.out, Catch::Contains("monotone convergence at 17 of 17 reference times"));
+    CHECK_THAT(r.out, Catch::Contains("extrapolated at 17 reference times (monotone, observed order >= 0.5)"));
     CHECK_THAT(r.out, Catch::Contains("  2.00   2.00"));
     CHECK_THAT(r.out, Catch::Contains("max |y - y_ref| / H = 0.0025 H"));
     CHECK_THAT(r.out, Catch::Contains("check: all 2 checks passed"));

@@ -11,7 +11,8 @@ reference time, and the body's oscillation about its trend over the last --trend
 (the peak-to-peak of y minus a quadratic fit, / H); and
   - over dx0 (at least three spacings): the Richardson-extrapolated y at each reference time from
     the three finest (Celik et al. 2008, scenarios/common/convergence.py) with its observed order,
-    and the extrapolated curve's largest deviation from Feng's;
+    where the three converge monotonically with an order of at least 0.5 (elsewhere none), and
+    the extrapolated curve's largest deviation from Feng's;
   - over c (at least three sound speeds): the same in 1 / c.
 
 Figures (into the first run's folder unless --png gives the prefix):
@@ -28,7 +29,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
-from convergence import extrapolate_rows, solid_label, study_groups  # noqa: E402
+from convergence import Extrapolation, extrapolate_rows, solid_label, study_groups  # noqa: E402
 from results import (Checker, _pyplot, analysis_parser, load_reference_csv, load_runs, parse_bound,  # noqa: E402
                      save_figure)
 
@@ -80,17 +81,16 @@ def study(title, rows, key, t_ref):
     curve = {}
     for t in times:
         e = extrapolate_rows(rows, key, lambda r, t=t: r.y_at(t))
-        if e is not None and e.converged:
+        if e is not None and e.usable:  # monotone, and an observed order of at least 0.5
             curve[t] = e
     if curve:
         ref = rows[0].ref
         dev = {t: e.value - ref[t] for t, e in curve.items()}
         worst = max(dev, key=lambda t: abs(dev[t]))
-        monotone = sum(e.monotone for e in curve.values())
         print("    extrapolated:     " + " ".join(f"{dev[t]:+.4f}" if t in dev else "    --" for t in times))
         print("    observed order:   " + " ".join(f"{curve[t].order:6.2f}" if t in curve else "    --" for t in times))
-        print(f"  extrapolated curve: max |y - y_ref| / H = {abs(dev[worst]):.4f} at {worst:.2f} s; "
-              f"monotone convergence at {monotone} of {len(curve)} reference times")
+        print(f"  extrapolated curve: max |y - y_ref| / H = {abs(dev[worst]):.4f} at {worst:.2f} s; extrapolated "
+              f"at {len(curve)} reference times (monotone, observed order >= {Extrapolation.min_order})")
     return curve
 
 
