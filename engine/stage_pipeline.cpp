@@ -79,13 +79,14 @@ kernels::PairContext Simulation::pair_context_with_records(std::span<Q> q) {
   ctx.records = std::span<const double>(pair_records_.data(), size);
   return ctx;
 }
+// The shifting step packs the particle kind.
+template kernels::PairContext Simulation::pair_context_with_records<uint8_t>(std::span<uint8_t>);
+
 kernels::PairContext Simulation::pair_context_with_packed_records() const {
   kernels::PairContext ctx = pair_context();
   ctx.records = std::span<const double>(pair_records_.data(), 4 * std::size_t(ctx.blocks.n_blocks()) * kernels::block_lanes);
   return ctx;
 }
-// The shifting step packs the particle kind.
-template kernels::PairContext Simulation::pair_context_with_records<uint8_t>(std::span<uint8_t>);
 
 void Simulation::pass_boundary_kinematics() {
   // Walls move with a constant prescribed velocity: velocity set, acceleration zero. Body
