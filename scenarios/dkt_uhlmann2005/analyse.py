@@ -7,8 +7,10 @@ For each run (an output folder of case.json: bodies[0] the trailing disk, bodies
 one, gravity along -y) the script converts to Uhlmann's axes (x streamwise, from the top wall; u
 along gravity; y lateral from the centreline), prints the trailing disk's peak streamwise speed,
 the kissing time (the first time the gap between the disks falls below a tenth of a diameter),
-whether and when the trailing disk overtakes the leading one, and the deviation of x(t) and u(t)
-from the digitised reference; it writes dkt_positions.png (Fig. 6a/b and 7a: x, u and y against t).
+the drafting peak (the trailing disk's largest speed up to the kiss), the onset of tumbling (the
+first time the disks' lateral positions differ by a tenth of a diameter, for the run and for
+Uhlmann's Fig. 7a), whether and when the trailing disk overtakes the leading one, and the
+deviation of x(t) from the digitised reference; it writes dkt_positions.png (Fig. 6a/b and 7a: x, u and y against t).
 
 --check:
   trailing disk's peak speed within --peak-tol (0.10) of 19.3 cm/s; the two published results
@@ -34,7 +36,17 @@ def reference(name):
     return load_reference_csv(os.path.join(HERE, f"reference_uhlmann2005_{name}.csv"))
 
 
+def reference_tumbling_onset(d_cm=0.25):
+    """The first time the two disks of Fig. 7a are a tenth of a diameter apart laterally."""
+    tl, yl = reference("fig7a_leading")
+    tt, yt = reference("fig7a_trailing")
+    grid = np.linspace(max(tl[0], tt[0]), min(tl[-1], tt[-1]), 2001)
+    apart = np.nonzero(np.abs(np.interp(grid, tl, yl) - np.interp(grid, tt, yt)) > 0.1 * d_cm)[0]
+    return float(grid[apart[0]])
+
+
 def main():
+    ref_tumble = reference_tumbling_onset()
     parser = analysis_parser(__doc__)
     parser.add_argument("--peak-tol", type=parse_bound, default=0.10)
     parser.add_argument("--kiss-tol", type=parse_bound, default=0.01)
@@ -56,6 +68,12 @@ def main():
         peak = float(np.max(u[0]))
         close = np.nonzero(gap < 0.1 * d)[0]
         kiss = float(t[close[0]]) if len(close) else None
+        # The drafting peak: up to the kiss (the whole-run peak can come after it, while the pair
+        # falls as one body before tumbling).
+        drafting = np.nonzero(t <= (kiss if kiss is not None else t[-1]))[0]
+        draft_peak = int(drafting[np.argmax(u[0][drafting])])
+        apart = np.nonzero(np.abs(y[0] - y[1]) > 0.1 * d * 100)[0]
+        tumble = float(t[apart[0]]) if len(apart) else None
         ahead = np.nonzero(x[0] > x[1])[0]
         overtake = float(t[ahead[0]]) if len(ahead) else None
         print(f"{run.dir}: {run.label}, c = {run.case['fluid']['sound_speed_m_s']} m/s, d / dx0 = {d / run.dx0:.3g}, "
@@ -64,6 +82,11 @@ def main():
               f"smallest gap {gap.min() / d:.3f} d at t = {t[np.argmin(gap)]:.3f} s")
         print(f"  kissing (gap < d/10) at t = {kiss if kiss is None else round(kiss, 4)} s (Uhlmann {KISS_TIME}); "
               f"trailing disk ahead from t = {overtake if overtake is None else round(overtake, 4)} s")
+        tr_u, ur = reference("fig6b_trailing")
+        print(f"  drafting peak (up to the kiss) {u[0][draft_peak]:.2f} cm/s at t = {t[draft_peak]:.3f} s "
+              f"(Uhlmann {ur.max():.2f} at {tr_u[np.argmax(ur)]:.3f} s, {u[0][draft_peak] / PEAK_SPEED - 1:+.1%})")
+        print(f"  tumbling (lateral positions d/10 apart) from t = {tumble if tumble is None else round(tumble, 4)} s "
+              f"(Uhlmann's Fig. 7a: {ref_tumble:.3f} s)")
         for which, k in (("trailing", 0), ("leading", 1)):
             tr, xr = reference(f"fig6a_{which}")
             covered = tr <= t[-1]
