@@ -284,12 +284,17 @@ void Simulation::check_state() const {
   if (!bodies_.empty()) {
     const SmallestGaps g = body_gaps();
     const double dx0 = params_.dx0;
-    if (g.body_body < dx0 && g.body_body <= g.body_wall)
+    const bool pair = g.body_body < dx0 && g.body_body <= g.body_wall;
+    if (pair)
       msg << "; bodies " << g.body_a << " and " << g.body_b << " are " << g.body_body << " m ("
           << g.body_body / dx0 << " dx0) apart";
     else if (g.body_wall < dx0)
       msg << "; body " << g.wall_body << " is " << g.body_wall << " m (" << g.body_wall / dx0
           << " dx0) from wall plane " << g.wall_plane;
+    if (pair || g.body_wall < dx0)
+      msg << " (the contact force, contact.range_dx0 = " << params_.contact_range_dx0
+          << " and contact.force_net_weights = " << params_.contact_force_net_weights
+          << ", let them come this close: a wider range or a stronger force keeps them further apart)";
   }
   throw BlowUpError(msg.str());
 }

@@ -258,6 +258,50 @@ TEST_CASE("contact runs: a fluid particle inside a body of particles is named in
   }
 }
 
+TEST_CASE("contact runs: a blow-up with two bodies closer than dx0 names them and the contact force", "[contact]") {
+  // Two shapes closer than a spacing leave no room for the fluid between them (the DKT disks by
+  // the direct method at d / dx0 = 30 with a 2 dx0 range: docs/validation.md 7.4). Two IB disks
+  // driven at each other without a contact force come within dx0; a density out of bounds then
+  // must name the pair, their gap and the contact settings that let them come so close.
+  const std::string two_disks = R"({
+    "fluid": {"density_kg_m3": 1000, "nu_m2_s": 1e-6, "sound_speed_m_s": 1},
+    "domain": {"x_m": [0, 0.01], "y_m": [0, 0.01]},
+    "walls": [{"type": "box"}],
+    "bodies": [
+      {"shape": {"type": "circle", "radius_m": 0.002}, "density_kg_m3": 1500, "position_m": [0.0028125, 0.005],
+       "velocity_m_s": [0.05, 0]},
+      {"shape": {"type": "circle", "radius_m": 0.002}, "density_kg_m3": 1500, "position_m": [0.0071875, 0.005],
+       "velocity_m_s": [-0.05, 0]}],
+    "gravity_m_s2": [0, 0],
+    "contact": {"range_dx0": 0},
+    "numerics": {"dx0_m": 2.5e-4},
+    "t_end_s": 0.1
+  })";
+  auto sim = build(two_disks, "ib");
+  const double dx0 = sim->parameters().dx0;
+  REQUIRE(sim->body_gaps().body_body > 1.4 * dx0);  // 1.5 dx0 at the start
+  for (int k = 0; k < 200 && sim->body_gaps().body_body >= 0.9 * dx0; ++k) sim->step();
+  const double gap = sim->body_gaps().body_body;
+  REQUIRE(gap < 0.9 * dx0);
+  REQUIRE(gap > 0.5 * dx0);
+  auto& store = sim->store();
+  const auto& core = sim->core_fields();
+  const auto rho = store[core.rho];
+  const auto kind = store[core.kind];
+  int32_t pick = 0;
+  while (kind[pick] != static_cast<uint8_t>(ParticleKind::fluid)) ++pick;
+  rho[pick] = 300;
+  try {
+    sim->step();
+    FAIL("no blow-up reported");
+  } catch (const BlowUpError& e) {
+    std::printf("[contact runs] two disks %.2f dx0 apart: %s\n", gap / dx0, e.what());
+    CHECK_THAT(e.what(), Catch::Contains("; bodies 0 and 1 are "));
+    CHECK_THAT(e.what(), Catch::Contains(" dx0) apart (the contact force, contact.range_dx0 = 0 and "
+                                         "contact.force_net_weights = 10, let them come this close"));
+  }
+}
+
 TEST_CASE("contact runs: particles on top of each other are refused before the first step", "[contact]") {
   // A step from eq. 29 with two particles 1e-5 dx0 apart would be so small that the run could not
   // progress: refused as bad input at step 0 (later it is a blow-up), naming both particles.
