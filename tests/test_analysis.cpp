@@ -1,7 +1,7 @@
 // The analysis scripts (scenarios/*/analyse.py) on real scenario output: a coarse, short
 // falling_cylinder run with --vtk, its figures, and --check passing on the run and failing on a
-// corrupted copy or on times the run does not reach; the Couette checks with their default
-// (acceptance) bounds on a run whose body record is replaced by the reference curve itself; the
+// corrupted copy, on a run marked as blown up, or on times the run does not reach; the Couette
+// checks with their default (acceptance) bounds on a run whose body record is replaced by the reference curve itself; the
 // oscillating cylinder's Morison fit on a force of Morison's form; the falling cylinder's
 // convergence study on runs whose fall speed has a known order and limit.
 #include "support/shell_commands.hpp"
@@ -88,6 +88,18 @@ TEST_CASE("analysis: coarse falling_cylinder run with --vtk, figures, --check on
     CHECK(r.status == 1);
     CHECK_THAT(r.out, Catch::Contains("CHECK FAILED: " + bad.string() + ": v(0.043 s)"));
     CHECK_THAT(r.out, Catch::Contains("check: 2 of 2 checks failed"));
+  }
+  {  // a run that blew up fails --check, even where what it recorded is within the bounds
+    const fs::path blown = dir / "blown";
+    fs::copy(out, blown, fs::copy_options::recursive);
+    edit_with_numpy(dir, "import json\np = " + quoted(blown / "run.json") +
+                             "\nm = json.load(open(p))\nm['status'] = 'blew up'\nm['error'] = 'blow-up at step 7'"
+                             "\njson.dump(m, open(p, 'w'))");
+    const Result r = run(script("falling_cylinder") + " " + quoted(blown) + short_bounds + " --no-figures", dir / "e.log");
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Catch::Contains("check passed: " + blown.string() + ": v(0.043 s)"));
+    CHECK_THAT(r.out, Catch::Contains("CHECK FAILED: " + blown.string() + ": the run blew up (blow-up at step 7)"));
   }
 }
 

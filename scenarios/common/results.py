@@ -19,6 +19,11 @@ def load_reference_csv(path):
     return data[:, 0], data[:, 1]
 
 
+# Every run folder read by this process, so that --check can refuse one that blew up whatever
+# the script measured on it (Checker.report).
+_LOADED_RUNS = []
+
+
 class Run:
     """One output folder: meta (run.json), case (its resolved case), bodies (bodies.npy rows of one
     body), label."""
@@ -27,6 +32,7 @@ class Run:
         self.dir = run_dir
         with open(os.path.join(run_dir, "run.json")) as f:
             self.meta = json.load(f)
+        _LOADED_RUNS.append(self)
         self.case = self.meta["case"]
         rows = np.load(os.path.join(run_dir, "bodies.npy"))
         self.all_bodies = rows
@@ -307,6 +313,11 @@ class Checker:
         return ok
 
     def report(self):
+        # A run that blew up fails --check: what was measured before the blow-up may be within its
+        # bounds, but the case did not run (its figures stop where the engine stopped it).
+        for run in dict.fromkeys(_LOADED_RUNS):
+            if run.meta.get("status") == "blew up":
+                self.failures.append(f"{run.dir}: the run blew up ({run.meta.get('error', 'no error recorded')})")
         for what in self.passed:
             print(f"check passed: {what}")
         for what in self.failures:
