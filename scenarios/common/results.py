@@ -315,7 +315,7 @@ class Checker:
     def report(self):
         # A run that blew up fails --check: what was measured before the blow-up may be within its
         # bounds, but the case did not run (its figures stop where the engine stopped it).
-        for run in dict.fromkeys(_LOADED_RUNS):
+        for run in {run.dir: run for run in _LOADED_RUNS}.values():
             if run.meta.get("status") == "blew up":
                 self.failures.append(f"{run.dir}: the run blew up ({run.meta.get('error', 'no error recorded')})")
         for what in self.passed:

@@ -10,7 +10,8 @@ the kissing time (the first time the gap between the disks falls below a tenth o
 the drafting peak (the trailing disk's largest speed up to the kiss), the onset of tumbling (the
 first time the disks' lateral positions differ by a tenth of a diameter, for the run and for
 Uhlmann's Fig. 7a), whether and when the trailing disk overtakes the leading one, and the
-deviation of x(t) from the digitised reference; it writes dkt_positions.png (Fig. 6a/b and 7a: x, u and y against t).
+deviation of x(t) from the digitised reference; it writes dkt_positions.png (Fig. 6a/b and 7a:
+x, u and y against t).
 
 --check:
   trailing disk's peak speed within --peak-tol (0.10) of 19.3 cm/s; the two published results
@@ -46,11 +47,11 @@ def reference_tumbling_onset(d_cm=0.25):
 
 
 def main():
-    ref_tumble = reference_tumbling_onset()
     parser = analysis_parser(__doc__)
     parser.add_argument("--peak-tol", type=parse_bound, default=0.10)
     parser.add_argument("--kiss-tol", type=parse_bound, default=0.01)
     args = parser.parse_args()
+    ref_tumble = reference_tumbling_onset()
     checker = Checker()
     runs = load_runs(args.runs)
     curves = []
