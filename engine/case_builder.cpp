@@ -118,7 +118,7 @@ int add_box_walls(Simulation& sim, const DomainSpec& domain, const WallSpec& box
       sim.mark_wall_corner(sim.store().size() - 1);
     }
   }
-  for (const auto& s : sides) sim.add_contact_plane({s.plane_point, s.normal});
+  for (const auto& s : sides) sim.add_contact_plane({s.plane_point, s.normal, s.velocity});
   return int(walls.size());
 }
 
@@ -138,7 +138,7 @@ void add_segment_wall(Simulation& sim, const DomainSpec& domain, const WallSpec&
   }
   const int32_t wall = sim.add_wall({w.velocity});
   sim.add_wall_segment(wall, from, to, n);
-  sim.add_contact_plane({w.from, n});
+  sim.add_contact_plane({w.from, n, w.velocity});
 }
 
 int64_t fill_fluid(Simulation& sim, const DomainSpec& domain, const InitialVelocitySpec& initial,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace ibsph {
@@ -173,21 +174,55 @@ double net_weight(const RigidBody& b, double rho0, Vec2 gravity) {
 }
 
 void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<ContactPlane>& planes,
-                        const ContactParameters& p, const kernels::PeriodicBox& box) {
+                        const ContactParameters& p, const kernels::PeriodicBox& box,
+                        const TangentialSprings* before, TangentialSprings* after, double dt) {
+  const bool friction = p.friction > 0;
+  if (friction && (after == nullptr || !(dt > 0)))
+    throw std::invalid_argument("add_contact_forces: friction needs the springs to write and dt > 0");
+  if (friction) after->displacement.clear();
   if (!(p.range > 0)) return;
   const auto repulsion = [&](double gap, double scale) {
     const double depth = (p.range - gap) / p.range;  // 0 at the edge of the range, 1 at contact
     return scale * depth * depth;
   };
   const auto scale_of = [&](double weight) { return std::max(p.force_net_weights * weight, p.force_N_m); };
+  // The tangential force along t for a contact whose surfaces slide at v_t along t: the spring
+  // stretched by this step's v_t dt, capped at friction F_n (the slider then holds xi at the cap).
+  const auto tangential = [&](std::pair<int32_t, int32_t> key, double v_t, double normal_force, double scale) {
+    double xi = v_t * dt;
+    if (before != nullptr) {
+      const auto it = before->displacement.find(key);
+      if (it != before->displacement.end()) xi += it->second;
+    }
+    const double stiffness = 2 * scale / p.range;
+    const double limit = p.friction * normal_force;
+    double force = -stiffness * xi;
+    if (std::abs(force) > limit) {
+      force = std::copysign(limit, force);
+      xi = -force / stiffness;
+    }
+    after->displacement.emplace(key, xi);
+    return force;
+  };
+  const auto velocity_at = [](const RigidBody& b, Vec2 centre, Vec2 point) {
+    return b.state.velocity + cross_z(b.state.angular_velocity, point - centre);
+  };
   // Walls: each plane pushes along its normal at the body's support point.
-  for (auto& b : bodies) {
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    RigidBody& b = bodies[k];
     const double scale = scale_of(net_weight(b, p.rho0, p.gravity));
     if (scale == 0) continue;
-    for (const auto& plane : planes) {
+    for (std::size_t w = 0; w < planes.size(); ++w) {
+      const ContactPlane& plane = planes[w];
       const ContactGeometry g = body_plane_contact(b, plane);
       if (g.gap >= p.range) continue;
-      const Vec2 f = repulsion(g.gap, scale) * plane.normal;
+      const double normal_force = repulsion(g.gap, scale);
+      Vec2 f = normal_force * plane.normal;
+      if (friction) {
+        const Vec2 t{-plane.normal.y, plane.normal.x};
+        const double v_t = dot(velocity_at(b, b.state.position, g.point_a) - plane.velocity, t);
+        f += tangential({int32_t(k), -1 - int32_t(w)}, v_t, normal_force, scale) * t;
+      }
       b.contact_force += f;
       b.contact_torque += cross(g.point_a - b.state.position, f);
     }
@@ -200,11 +235,22 @@ void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<Contac
     if (scale == 0) return;
     const ContactGeometry g = body_body_contact(a, b, image);
     if (g.gap >= p.range) return;
-    const Vec2 f = repulsion(g.gap, scale) * g.normal;  // on b, from a
+    const double normal_force = repulsion(g.gap, scale);
+    const Vec2 f = normal_force * g.normal;  // on b, from a
     b.contact_force += f;
     b.contact_torque += cross(g.point_b - (b.state.position + image), f);
     a.contact_force += -1.0 * f;
     a.contact_torque += cross(g.point_a - a.state.position, -1.0 * f);
+    if (friction) {
+      // At the middle of the two contact points, equal and opposite: no couple between them.
+      const Vec2 c = 0.5 * (g.point_a + g.point_b), t{-g.normal.y, g.normal.x};
+      const double v_t = dot(velocity_at(b, b.state.position + image, c) - velocity_at(a, a.state.position, c), t);
+      const Vec2 ft = tangential({int32_t(ka), int32_t(kb)}, v_t, normal_force, scale) * t;  // on b
+      b.contact_force += ft;
+      b.contact_torque += cross(c - (b.state.position + image), ft);
+      a.contact_force += -1.0 * ft;
+      a.contact_torque += cross(c - a.state.position, -1.0 * ft);
+    }
   });
 }
 

@@ -9,12 +9,21 @@
 // their support functions); for overlapping ones it is the deepest penetration of one surface's
 // samples into the other shape (negative).
 //
+// Friction (optional, friction > 0): a tangential spring-slider per contact, after Cundall &
+// Strack (1979): the tangential displacement xi of the two surfaces at the contact point is
+// accumulated while the contact lasts (xi += v_t dt), the tangential force is -k_t xi, capped at
+// friction F_n (Coulomb), and at the cap xi is reset to the slider's -F_t / k_t. k_t = 2 F0 / range,
+// the normal law's stiffness at touching, so that the friction adds no faster time scale than
+// the repulsion has. A contact that leaves the range forgets its xi.
+//
 // Cost: bodies are binned in a uniform grid of cells as wide as the largest body plus the range,
 // and only pairs in neighbouring cells are tested, so a stage costs O(bodies + close pairs), not
 // O(bodies^2).
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "engine/rigid_body.hpp"
@@ -51,6 +60,14 @@ struct ContactParameters {
   Vec2 gravity{};
   double rho0 = 0;
   Vec2 origin{};  // the domain's lower corner (a periodic direction's cells start there)
+  double friction = 0;  // Coulomb coefficient of the tangential force (0: frictionless)
+};
+
+// The friction's memory: the tangential displacement of every contact within range, keyed by
+// (body a, body b) with a < b, or by (body, -1 - plane). An ordered map: the same order, so the
+// same checkpoint bytes, on every run.
+struct TangentialSprings {
+  std::map<std::pair<int32_t, int32_t>, double> displacement;  // xi [m]
 };
 
 // The net weight |M - rho0 A| |g| of a body [N/m].
@@ -58,9 +75,14 @@ double net_weight(const RigidBody& b, double rho0, Vec2 gravity);
 
 // Contact forces and torques on every body from the walls (planes) and from the other bodies,
 // added to the bodies' contact_force and contact_torque (which the caller zeroes). Periodic
-// directions of `box` are taken into account for body pairs.
+// directions of `box` are taken into account for body pairs. With friction, the tangential
+// displacements at the start of the step are read from `before` and those after this step's
+// increment v_t dt (the bodies' velocities at the start of the step) written to `after`, so that
+// evaluating a step twice gives the same forces; the caller keeps `after` once the step is done.
 void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<ContactPlane>& planes,
-                        const ContactParameters& p, const kernels::PeriodicBox& box);
+                        const ContactParameters& p, const kernels::PeriodicBox& box,
+                        const TangentialSprings* before = nullptr, TangentialSprings* after = nullptr,
+                        double dt = 0);
 
 // Calls pair(ka, kb, image) once for every pair of bodies ka < kb whose bounding circles (b
 // shifted by the periodic translation `image`) come within `margin` of each other: the broad

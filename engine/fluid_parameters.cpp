@@ -71,6 +71,9 @@ const std::vector<Parameter<FluidParameters>>& fluid_parameter_table() {
                                                   "(of the heavier of two bodies)"),
       parameter<P, &P::contact_force_N_m>("contact.force_N_m", "N/m", non_negative,
                                           "repulsion at touching at least this (for bodies without net weight)"),
+      parameter<P, &P::contact_friction>("contact.friction", "", non_negative,
+                                         "Coulomb friction coefficient of the contact's tangential force, a "
+                                         "spring-slider per contact (0: frictionless; docs/method.md 8.4)"),
       parameter<P, &P::body_method>("solid.method", "", finite,
                                     "solid-boundary treatment of the bodies: direct (body particles) or ib "
                                     "(immersed boundary)"),

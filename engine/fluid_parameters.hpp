@@ -70,6 +70,9 @@ struct FluidParameters {
   double contact_range_dx0 = 2;
   double contact_force_net_weights = 10;
   double contact_force_N_m = 0;  // F0 at least this [N/m] (for bodies without net weight)
+  // Coulomb friction of the contact, a tangential spring-slider per contact (engine/contact.hpp);
+  // 0: frictionless.
+  double contact_friction = 0;
   BodyMethod body_method = BodyMethod::direct;
   int ib_sweeps = 1;                   // IB forcing sweeps per stage: 1 = the paper, more = multi-direct forcing
   double ib_marker_spacing_dx0 = 1;    // IB marker spacing on body surfaces [dx0]

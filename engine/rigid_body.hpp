@@ -75,6 +75,7 @@ struct RigidBody {
 struct ContactPlane {
   Vec2 point{};
   Vec2 normal{};  // unit, pointing into the fluid
+  Vec2 velocity{};  // the wall's velocity along itself (a moving wall drags a body by friction) [m/s]
 };
 
 }  // namespace ibsph

@@ -313,6 +313,9 @@ class Simulation {
   std::vector<Rotation> body_rotation_;  // each body's rotation at r^{n+1}, for its particles
   Stage current_stage_ = Stage::predictor;
   int64_t contact_step_ = -1;  // the step whose contact forces the bodies hold (pass_body_forces)
+  // The friction's tangential springs at the start of the step, and after it (pass_body_forces;
+  // kept by step()).
+  TangentialSprings tangential_springs_, tangential_springs_next_;
 
   OpenBoundaryTotals open_totals_;
   int32_t next_id_ = 0;             // the id the next particle gets (ids are never reused)

@@ -144,6 +144,14 @@ void Simulation::save_state(CheckpointWriter& out) const {
     out.put(next_id_);
     out.put(open_totals_);
   }
+  if (params_.contact_friction > 0) {  // the friction's memory: each contact's tangential spring
+    out.put(uint64_t(tangential_springs_.displacement.size()));
+    for (const auto& [key, xi] : tangential_springs_.displacement) {
+      out.put(key.first);
+      out.put(key.second);
+      out.put(xi);
+    }
+  }
 }
 
 void Simulation::load_state(CheckpointReader& in) {
@@ -213,6 +221,21 @@ void Simulation::load_state(CheckpointReader& in) {
     next_id = in.get<int32_t>();
     open_totals = in.get<OpenBoundaryTotals>();
   }
+  TangentialSprings springs;
+  if (params_.contact_friction > 0) {
+    const auto contacts = in.get<uint64_t>();
+    for (uint64_t c = 0; c < contacts; ++c) {
+      const auto a = in.get<int32_t>();
+      const auto b = in.get<int32_t>();
+      const auto xi = in.get<double>();
+      const auto body_count = int32_t(bodies.size());
+      if (a < 0 || a >= body_count || b >= body_count || (b >= 0 && b <= a) ||
+          (b < 0 && -1 - b >= int32_t(contact_planes_.size())))
+        in.fail("holds a friction spring between " + std::to_string(a) + " and " + std::to_string(b) +
+                ", not a body pair or a body and a contact plane of this case");
+      springs.displacement.emplace(std::pair{a, b}, xi);
+    }
+  }
   store_ = std::move(restored);
   next_id_ = next_id;
   open_totals_ = open_totals;
@@ -228,6 +251,7 @@ void Simulation::load_state(CheckpointReader& in) {
   force_rebuild_ = false;
   neighbour_builds_ = neighbour_builds;
   ib_.drop_lists();  // they belong to the particles before the restore
+  tangential_springs_ = std::move(springs);
   contact_step_ = -1;  // the restored bodies get their contact forces at the next stage
 }
 

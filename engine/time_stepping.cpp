@@ -347,6 +347,7 @@ void Simulation::step() {
   shift_fluid(advect_fluid(fluid_volume_correction()));
   cross_open_boundaries();
   move_bodies_and_wrap();
+  if (params_.contact_friction > 0) std::swap(tangential_springs_, tangential_springs_next_);
   time_ += dt_;
   ++steps_;
   check_bodies_apart();  // first: two shapes meeting is the cause of what check_state would find

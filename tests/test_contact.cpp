@@ -146,3 +146,141 @@ TEST_CASE("contact: the broad phase finds exactly the pairs that testing all pai
     CHECK(norm(fast[k].contact_force - all[k].contact_force) <= 1e-9 * (1 + norm(all[k].contact_force)));
   }
 }
+
+namespace {
+
+// A dry test bench for the contact law: bodies moved by the contact force and their net weight
+// alone (no fluid), with the contact evaluated at the start of each step and its springs kept
+// after it, as the engine does (docs/method.md §8.4, §10.3).
+struct DryContact {
+  std::vector<RigidBody> bodies;
+  std::vector<ContactPlane> planes;
+  ContactParameters p;
+  TangentialSprings springs, next;
+  bool rotate = true;
+  void step(double dt) {
+    for (auto& b : bodies) b.contact_force = {}, b.contact_torque = 0;
+    add_contact_forces(bodies, planes, p, {}, &springs, &next, dt);
+    std::swap(springs, next);
+    for (auto& b : bodies) {
+      const Vec2 weight = (b.mass() - p.rho0 * b.shape->area()) * p.gravity;
+      b.state.velocity += (dt / b.mass()) * (weight + b.contact_force);
+      if (rotate) b.state.angular_velocity += dt * b.contact_torque / b.inertia();
+      b.state.position += dt * b.state.velocity;
+      b.state.angle += dt * b.state.angular_velocity;
+    }
+  }
+};
+
+}  // namespace
+
+TEST_CASE("contact: friction holds a body below the Coulomb angle and lets it slide above it", "[contact]") {
+  // A disk resting on the floor under gravity tilted by alpha, its rotation held (a block): with
+  // tan(alpha) < friction / 2 the tangential spring holds it within twice its static deflection
+  // W sin(alpha) / k_t (an undamped spring loaded at once overshoots to twice its load, which
+  // stays below the Coulomb cap only up to half the friction); with tan(alpha) > friction it
+  // slides, once the spring has stretched to the cap, with Coulomb's acceleration
+  // (W / M)(sin(alpha) - friction cos(alpha)), W the net weight (measured over the second half of
+  // the run; the cap is then reached every step, so to round-off).
+  const double radius = 0.01, range = 1e-3, g = 9.81, friction = 0.5, dt = 1e-4;
+  for (const double alpha : {0.2, 0.6}) {  // tan = 0.20, 0.68
+    DryContact dry;
+    dry.rotate = false;
+    dry.p = ContactParameters{range, 10, 0, {g * std::sin(alpha), -g * std::cos(alpha)}, 1000, {}, friction};
+    dry.planes = {{{0, 0}, {0, 1}}};
+    dry.bodies = {body(std::make_shared<Circle>(radius), {0, 0}, 0)};
+    RigidBody& b = dry.bodies[0];
+    const double w = net_weight(b, 1000, dry.p.gravity), f0 = 10 * w;
+    // At the gap where the repulsion carries the normal load: no normal motion.
+    b.state.position.y = radius + range * (1 - std::sqrt(w * std::cos(alpha) / f0));
+    const double steps = 2000;
+    double x_max = 0, v_half = 0;
+    for (int n = 0; n < steps; ++n) {
+      dry.step(dt);
+      x_max = std::max(x_max, std::abs(b.state.position.x));
+      if (n + 1 == steps / 2) v_half = b.state.velocity.x;
+    }
+    const double t = steps * dt;
+    INFO("alpha " << alpha << ": x " << b.state.position.x << ", largest |x| " << x_max);
+    CHECK(std::abs(b.state.position.y - (radius + range * (1 - std::sqrt(w * std::cos(alpha) / f0)))) < 1e-12);
+    if (std::tan(alpha) < friction / 2) {
+      const double k_t = 2 * f0 / range;
+      CHECK(x_max <= 2 * w * std::sin(alpha) / k_t * (1 + 1e-3));
+      CHECK(x_max >= 1.9 * w * std::sin(alpha) / k_t);
+    } else {
+      const double a = w / b.mass() * (std::sin(alpha) - friction * std::cos(alpha));
+      CHECK((b.state.velocity.x - v_half) / (0.5 * t) == Approx(a).epsilon(1e-9));
+      CHECK(b.state.position.x > 0.5 * a * t * t);  // and slid at least as far as Coulomb's block
+    }
+  }
+}
+
+TEST_CASE("contact: friction turns a spinning disk on the floor to rolling at a third of its spin", "[contact]") {
+  // A disk spinning at omega0 set down on the floor: friction at the contact point conserves the
+  // angular momentum about it, I omega - M R V_x (exactly, as both come from the same force), so
+  // it ends rolling (V_x = -omega R) at omega0 I / (I + M R^2) = omega0 / 3. The tangential spring
+  // then rings about rolling without damping (no fluid here): the figures are means over the
+  // last half of the run, against the law to 1 %.
+  const double radius = 0.01, range = 1e-3, omega0 = 10, dt = 1e-4;
+  DryContact dry;
+  dry.p = ContactParameters{range, 10, 0, {0, -9.81}, 1000, {}, 0.5};
+  dry.planes = {{{0, 0}, {0, 1}}};
+  dry.bodies = {body(std::make_shared<Circle>(radius), {0, 0}, 0)};
+  RigidBody& b = dry.bodies[0];
+  const double w = net_weight(b, 1000, dry.p.gravity);
+  b.state.position.y = radius + range * (1 - std::sqrt(0.1));
+  b.state.angular_velocity = omega0;
+  const double invariant = b.inertia() * omega0;
+  double mean_v = 0, mean_omega = 0, drift = 0;
+  const int steps = 2000;
+  for (int n = 0; n < steps; ++n) {
+    dry.step(dt);
+    drift = std::max(drift, std::abs(b.inertia() * b.state.angular_velocity - b.mass() * radius * b.state.velocity.x - invariant));
+    if (n >= steps / 2) mean_v += b.state.velocity.x / (steps / 2), mean_omega += b.state.angular_velocity / (steps / 2);
+  }
+  INFO("mean V_x " << mean_v << ", mean omega " << mean_omega << ", net weight " << w);
+  CHECK(drift <= 1e-12 * invariant);
+  CHECK(mean_omega == Approx(omega0 / 3).epsilon(0.01));
+  CHECK(mean_v == Approx(-omega0 * radius / 3).epsilon(0.01));
+  // Without friction the spin stays and the disk does not move.
+  DryContact frictionless = dry;
+  frictionless.p.friction = 0;
+  frictionless.bodies[0].state = BodyState{};
+  frictionless.bodies[0].state.position = {0, radius + range * (1 - std::sqrt(0.1))};
+  frictionless.bodies[0].state.angular_velocity = omega0;
+  for (int n = 0; n < 100; ++n) frictionless.step(dt);
+  CHECK(frictionless.bodies[0].state.angular_velocity == omega0);
+  CHECK(frictionless.bodies[0].state.velocity.x == 0);
+}
+
+TEST_CASE("contact: friction between two bodies is equal and opposite and has no couple", "[contact]") {
+  // Two disks pressed together while sliding past each other: the tangential forces on the two
+  // are equal and opposite, act at one point (the middle of the contact points), so the total
+  // angular momentum about any point is unchanged by them; they oppose the sliding and are
+  // capped at friction F_n.
+  std::vector<RigidBody> bodies{body(std::make_shared<Circle>(0.1), {0, 0}, 0),
+                                body(std::make_shared<Ellipse>(0.15, 0.08), {0.29, 0.05}, 0.4)};
+  const ContactGeometry g = body_body_contact(bodies[0], bodies[1]);
+  REQUIRE(g.gap > 0);
+  REQUIRE(g.gap < 0.1);
+  const ContactParameters p{0.1, 10, 0, {0, -9.81}, 1000, {}, 0.3};
+  const Vec2 t{-g.normal.y, g.normal.x};
+  bodies[1].state.velocity = 0.5 * t;  // b slides along t relative to a
+  TangentialSprings before, after;
+  before.displacement[{0, 1}] = 0.0;
+  add_contact_forces(bodies, {}, p, {}, &before, &after, 1.0);  // a long step: the slider caps it
+  const Vec2 sum = bodies[0].contact_force + bodies[1].contact_force;
+  CHECK(norm(sum) < 1e-12 * norm(bodies[1].contact_force));
+  const double fn = dot(bodies[1].contact_force, g.normal), ft = dot(bodies[1].contact_force, t);
+  CHECK(ft == Approx(-0.3 * fn));  // at the Coulomb cap, against the sliding
+  // Total torque about the origin: each body's torque about its centre plus its centre's moment.
+  const double total = bodies[0].contact_torque + cross(bodies[0].state.position, bodies[0].contact_force) +
+                       bodies[1].contact_torque + cross(bodies[1].state.position, bodies[1].contact_force);
+  CHECK(std::abs(total) < 1e-12 * norm(bodies[1].contact_force));
+  REQUIRE(after.displacement.size() == 1);
+  CHECK(after.displacement.at({0, 1}) == Approx(0.3 * fn / (2 * 10 * net_weight(bodies[1], 1000, {0, -9.81}) / 0.1)));
+  // Out of range: the contact is forgotten.
+  bodies[1].state.position = {1, 1};
+  add_contact_forces(bodies, {}, p, {}, &after, &before, 1.0);
+  CHECK(before.displacement.empty());
+}

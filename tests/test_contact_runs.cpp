@@ -14,6 +14,7 @@
 #include "engine/case_builder.hpp"
 #include "engine/case_checks.hpp"
 #include "engine/case_reader.hpp"
+#include "engine/checkpoint.hpp"
 
 using namespace ibsph;
 
@@ -331,5 +332,92 @@ TEST_CASE("contact runs: particles on top of each other are refused before the f
   } catch (const std::invalid_argument& e) {
     std::printf("[contact runs] coincident particles: %s\n", e.what());
     CHECK_THAT(e.what(), Catch::Contains("particles coincide"));
+  }
+}
+
+TEST_CASE("contact runs: friction holds an ellipse on the floor under tilted gravity; frictionless it slides",
+          "[contact][long]") {
+  // An ellipse of aspect 2 (semi-axes 2 and 1 mm) lying flat on the floor at the gap where the
+  // repulsion carries its weight, gravity tilted by alpha = atan(0.2) (the fluid feels none: the
+  // tangential load is the body's net weight W sin(alpha), docs/method.md §6.2). With friction
+  // 0.5 (twice tan(alpha), so that the undamped spring's overshoot stays under the Coulomb cap,
+  // tests/test_contact.cpp) the contact holds it: it rocks onto a tilted rest and stops, at the
+  // tilt theta where the contact force, the reaction to the weight, points through the centroid:
+  // the support point's offset along the floor over its height, (a^2 - b^2) sin cos / (a^2 sin^2 +
+  // b^2 cos^2) of theta, equals tan(alpha), so tan(theta) = 0.0679, theta = 3.884 degrees (the
+  // fluid's force at rest is small: 2 % allowed); without friction only the fluid resists it and
+  // it slides along the floor. With friction, a
+  // checkpoint taken mid-run continues with the bytes of the uninterrupted run (the springs are
+  // part of the state).
+  const double alpha = std::atan(0.2), dx0 = 2.5e-4, range = 2 * dx0;
+  const double gap = range * (1 - std::sqrt(std::cos(alpha) / 10));  // F0 depth^2 = W cos(alpha)
+  char gravity[96], y0[32];
+  std::snprintf(gravity, sizeof gravity, "[%.17g, %.17g]", 9.81 * std::sin(alpha), -9.81 * std::cos(alpha));
+  std::snprintf(y0, sizeof y0, "%.17g", 0.001 + gap);
+  const std::string text = std::string(R"({
+    "fluid": {"density_kg_m3": 1000, "nu_m2_s": 1e-5, "sound_speed_m_s": 1},
+    "domain": {"x_m": [0, 0.012], "y_m": [0, 0.006]},
+    "walls": [{"type": "box"}],
+    "gravity_m_s2": )") + gravity + R"(,
+    "bodies": [{"shape": {"type": "ellipse", "semi_axes_m": [0.002, 0.001]}, "density_kg_m3": 2000,
+                "position_m": [0.005, )" + y0 + R"(], "angle_rad": 0}],
+    "numerics": {"dx0_m": 2.5e-4},
+    "t_end_s": 0.3
+  })";
+  for (const std::string method : {"direct", "ib"}) {
+    INFO(method);
+    double moved[2], speed[2], tilt = 0;
+    for (const double friction : {0.5, 0.0}) {
+      json c = parse_case_text(text, "friction test");
+      set_path(c, "solid.method", method);
+      set_path(c, "contact.friction", friction);
+      const CaseDescription d = read_case(c, "friction_test");
+      check_case(d);
+      auto sim = build_simulation(d);
+      GapWatch watch;
+      std::string mid;
+      int64_t mid_step = 0;
+      while (sim->time() < 0.3) {
+        sim->step();
+        watch.after_step(*sim);
+        if (friction > 0 && mid.empty() && sim->time() >= 0.1) {
+          CheckpointWriter w;
+          sim->save_state(w);
+          mid = w.bytes();
+          mid_step = sim->steps();
+        }
+      }
+      const auto& b = sim->bodies()[0];
+      const int k = friction > 0 ? 0 : 1;
+      moved[k] = (b.state.position.x - 0.005) / dx0;
+      speed[k] = norm(b.state.velocity) + std::abs(b.state.angular_velocity) * 0.002;
+      if (friction > 0) tilt = b.state.angle;
+      std::printf("[contact runs] %s, ellipse under tilted gravity, friction %.1f: moved %.3f dx0 along the floor "
+                  "by t = %.2f s, tilt %.2f degrees, speed %.3e m/s, smallest gap to the floor %.3f dx0\n",
+                  method.c_str(), friction, moved[k], sim->time(), b.state.angle * 180 / std::numbers::pi, speed[k],
+                  watch.body_wall);
+      CHECK(watch.body_wall > 0);
+      if (friction > 0) {
+        // The same run continued from its checkpoint at t = 0.1 s: the same bytes at the end.
+        auto again = build_simulation(d);
+        CheckpointReader in(mid, "in memory");
+        again->load_state(in);
+        REQUIRE(in.at_end());
+        while (again->steps() < sim->steps()) again->step();
+        CheckpointWriter end_a, end_b;
+        sim->save_state(end_a);
+        again->save_state(end_b);
+        CHECK(again->steps() > mid_step);
+        CHECK(end_a.bytes() == end_b.bytes());
+      }
+    }
+    // The rest tilt: 0.8 t^2 - 3 t + 0.2 = 0 for t = tan(theta) (a = 2 b); clockwise, as the load
+    // pushes the body along +x.
+    const double rest_tilt = -std::atan((3 - std::sqrt(9 - 0.64)) / 1.6);
+    CHECK(tilt == Approx(rest_tilt).epsilon(0.02));
+    CHECK(std::abs(moved[0]) < 1);  // rolled onto its tilt, not slid
+    CHECK(moved[1] > 10);
+    // At rest: slower than 1 % of the frictionless body's mean sliding speed.
+    CHECK(speed[0] < 0.01 * moved[1] * dx0 / 0.3);
   }
 }
