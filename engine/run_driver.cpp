@@ -220,6 +220,12 @@ CheckpointReader open_checkpoint(const RunSettings& settings, const json& case_j
   } catch (const json::exception&) {
     in.fail("unreadable case");
   }
+  // The end time is not part of the physics: a run may be resumed to a later (or earlier) end.
+  const auto without_end = [](json c) {
+    if (c.is_object()) c.erase("t_end_s");
+    return c;
+  };
+  if (without_end(old) == without_end(case_json)) return in;
   if (old.is_object() && case_json.is_object() && old.value("name", "") != case_json.value("name", "")) {
     in.fail("was written by the case " + old.value("name", std::string("?")) + ", not by " +
             case_json.value("name", std::string("?")));
@@ -282,6 +288,11 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
     get_table(in, fluid, "the fluid table");
     get_table(in, snapshots, "the snapshots table");
     if (!in.at_end()) in.fail("has trailing bytes (written by another engine version?)");
+    if (!(settings.t_end > sim.time())) {
+      throw std::invalid_argument("t_end_s = " + format_number(settings.t_end) + ": the checkpoint in " +
+                                  settings.out.string() + " is at t = " + format_number(sim.time()) +
+                                  " s; a resumed run must end later than that");
+    }
     // The checkpoint interval may change on a resume; the next one is counted from here then.
     if (settings.checkpoint_interval <= 0) {
       next_checkpoint = INFINITY;

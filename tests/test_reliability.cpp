@@ -286,6 +286,41 @@ TEST_CASE("reliability: falling_cylinder stopped by SIGINT or SIGTERM and resume
   std::printf("falling_cylinder interruption test: %.1f s\n", seconds_since(t0));
 }
 
+TEST_CASE("reliability: a run resumed with a later --t-end ends with the bytes of a run to that end; an end "
+          "before the checkpoint is refused",
+          "[reliability][scenario]") {
+  // The end time is not part of the physics: a run stopped on its way to t = 0.006 s and resumed
+  // to 0.01 s gives the bytes of a run to 0.01 s; asking for an end before the checkpoint's time
+  // exits 2 and leaves the folder as it was.
+  TempDir dir;
+  const std::vector<std::string> base{"--dx", "2.5e-4", "--snapshot-interval", "0.004", "--quiet"};
+  const auto with_end = [&](const std::string& t_end, const fs::path& out) {
+    return base + std::vector<std::string>{"--t-end", t_end, "--out", out.string()};
+  };
+  const fs::path whole = dir / "whole";
+  REQUIRE(run(falling_cylinder, with_end("0.01", whole), dir).exit_code == 0);
+  const int steps = read_json(whole / "run.json")["steps"];
+  REQUIRE(steps > 10);
+  const int stop = random_between(1, steps / 3);  // before t = 0.006 s: about 0.6 of the steps
+  INFO("stopped after step " << stop << " of " << steps);
+  const fs::path out = dir / "extended";
+  const Outcome first =
+      run(falling_cylinder, with_end("0.006", out) + std::vector<std::string>{"--debug-stop-after-steps", std::to_string(stop)}, dir);
+  REQUIRE(first.exit_code == 130);
+  const std::string checkpoint = read_bytes(out / "checkpoint.bin"), bodies = read_bytes(out / "bodies.npy");
+  const Outcome early = run(falling_cylinder, with_end("1e-6", out) + std::vector<std::string>{"--resume", out.string()}, dir);
+  INFO("early stderr: " << early.stderr_text);
+  CHECK(early.exit_code == 2);
+  CHECK_THAT(early.stderr_text, Contains("t_end_s = 1e-06") && Contains("a resumed run must end later"));
+  CHECK(read_bytes(out / "checkpoint.bin") == checkpoint);
+  CHECK(read_bytes(out / "bodies.npy") == bodies);
+  const Outcome second = run(falling_cylinder, with_end("0.01", out) + std::vector<std::string>{"--resume", out.string()}, dir);
+  INFO("resume stderr: " << second.stderr_text);
+  REQUIRE(second.exit_code == 0);
+  require_same_outputs(out, whole);
+  CHECK(read_json(out / "run.json")["case"]["t_end_s"] == 0.01);
+}
+
 TEST_CASE("reliability: couette_migration stopped by SIGINT or killed by SIGKILL and resumed ends with the bytes "
           "of an uninterrupted run",
           "[reliability][scenario]") {
