@@ -393,3 +393,57 @@ TEST_CASE("analysis: the Couette convergence study recovers the limit put into i
     CHECK_THAT(r.out, Catch::Contains("check: 1 of 2 checks failed"));
   }
 }
+
+TEST_CASE("analysis: the sedimentation script measures the gaps between outlines, and fails --check on an overlap",
+          "[analysis][scenario]") {
+  // A real run folder of scenarios/sedimentation_box (a few steps), whose body record is then
+  // replaced by three records of the bodies on a 4 mm grid (every gap at least 1 mm = 4 dx0),
+  // with the circles 0 and 4 taken out of the grid and put side by side: 1.5 dx0 apart, then 1.2
+  // dx0, then overlapping by 0.2 dx0. The script's outlines (256 points) lie within 1e-4 R of the
+  // circles, so it must report 1.200 dx0 on the first two and -0.200 dx0 with the third.
+  TempDir dir;
+  const fs::path out = dir / "run";
+  {
+    const Result r = run(quoted(std::string(IBSPH_RUNNER)) + " run " +
+                             quoted(std::string(IBSPH_SOURCE_DIR) + "/scenarios/sedimentation_box/case.json") +
+                             " --t-end 2e-4 --quiet --threads 1 --out " + quoted(out),
+                         dir / "run.log");
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+  }
+  const auto place = [&](const fs::path& run_dir, const std::string& gaps_dx0) {
+    edit_with_numpy(dir, "b = np.load(" + quoted(run_dir / "bodies.npy") + ")\n"
+                         "dx0, R = 2.5e-4, 1.25e-3\n"
+                         "rows = []\n"
+                         "for rec, g in enumerate(" + gaps_dx0 + "):\n"
+                         "    r = np.zeros(100, b.dtype)\n"
+                         "    r['t'] = 0.1 * rec\n"
+                         "    r['body'] = np.arange(100)\n"
+                         "    k = np.arange(100)\n"
+                         "    r['x'] = 2.5e-3 + 4e-3 * (k % 10)\n"
+                         "    r['y'] = 2.5e-3 + 4e-3 * (k // 10)\n"
+                         "    r['theta'] = 0.3 * k\n"
+                         "    r['x'][0], r['y'][0] = 0.01, 0.042\n"
+                         "    r['x'][4], r['y'][4] = 0.01 + 2 * R + g * dx0, 0.042\n"
+                         "    rows.append(r)\n"
+                         "np.save(" + quoted(run_dir / "bodies.npy") + ", np.concatenate(rows))");
+  };
+  {
+    const fs::path apart = dir / "apart";
+    fs::copy(out, apart, fs::copy_options::recursive);
+    place(apart, "[1.5, 1.2, 1.2]");
+    const Result r = run(script("sedimentation_box") + " " + quoted(apart) + " --check --no-figures --rest-tol 2", dir / "a.log");
+    INFO(r.out);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("smallest body-body gap 1.200 dx0 (bodies 0 and 4, t = 0.100 s)"));
+  }
+  {
+    const fs::path overlap = dir / "overlap";
+    fs::copy(out, overlap, fs::copy_options::recursive);
+    place(overlap, "[1.5, 1.2, -0.2]");
+    const Result r = run(script("sedimentation_box") + " " + quoted(overlap) + " --check --no-figures --rest-tol 2", dir / "b.log");
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Catch::Contains("smallest body-body gap -0.200 dx0 (bodies 0 and 4, t = 0.200 s)"));
+  }
+}

@@ -7,7 +7,9 @@ For each run (an output folder of case.json: bodies of any shape in a box) the s
 every body's outline at every record from bodies.npy (x, y, theta) and the case's shapes (256
 points per outline, so an outline is within 1e-4 of its size of the true curve), and prints:
   * the smallest gap between any two bodies and between any body and a wall over the run, in
-    dx0 (a negative gap is an overlap), with the record and the bodies where it occurs;
+    dx0 (a negative gap is an overlap), with the record and the bodies where it occurs (gaps
+    between bodies are measured up to 4 dx0, twice the contact's range: a smallest gap above
+    that is reported as 4 dx0);
   * the largest body speed over the run and the largest at the last record (|V| + |omega| times
     the body's circumradius), and the time after which no body moved faster than --rest-tol of
     the largest.
@@ -30,27 +32,53 @@ sys.path.insert(0, os.path.join(HERE, "..", "common"))
 from results import (Checker, analysis_parser, body_outline, load_runs, parse_bound, placed_outline,  # noqa: E402
                      plot_snapshots, save_figure, _pyplot)
 
-def signed_gap(a, b):
+def signed_gap(a, b, centre_a=None, reach_a=None, centre_b=None, reach_b=None, far=None):
     """Smallest distance between two convex outlines (counter-clockwise), negative when they overlap
-    (then minus the deepest point of one inside the other)."""
+    (then minus the deepest point of one inside the other). With the centres, the reaches (largest
+    distance of an outline point from its centre) and `far`: a point of one outline farther than
+    reach + far from the other's centre is neither inside the other nor closer to it than far, so
+    only the others are tested (against every edge of the other outline); a pair with none left
+    is at least far apart and gives far."""
+    pa, pb = a, b
+    if far is not None:
+        pa = a[np.hypot(*(a - centre_b).T) < reach_b + far]
+        pb = b[np.hypot(*(b - centre_a).T) < reach_a + far]
+        if len(pa) == 0 and len(pb) == 0:
+            return float(far)
+
     def inside_depth(p, poly):
+        if len(p) == 0:
+            return math.inf
         e = np.roll(poly, -1, axis=0) - poly
         n = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.linalg.norm(e, axis=1)[:, None]  # outward
         d = np.einsum("pek,ek->pe", p[:, None, :] - poly[None, :, :], n)
-        return d.max(axis=1)   # < 0 inside: -depth
+        return d.max(axis=1).min()   # < 0 inside: -depth
 
-    depth = min(inside_depth(a, b).min(), inside_depth(b, a).min())
+    depth = min(inside_depth(pa, b), inside_depth(pb, a))
     if depth < 0:
         return float(depth)
 
     def point_segment(p, poly):
+        if len(p) == 0:
+            return math.inf
         q = np.roll(poly, -1, axis=0)
         e = q - poly
         t = np.clip(np.einsum("pek,ek->pe", p[:, None, :] - poly[None, :, :], e) / np.einsum("ek,ek->e", e, e), 0, 1)
         closest = poly[None, :, :] + t[:, :, None] * e[None, :, :]
         return np.linalg.norm(p[:, None, :] - closest, axis=2).min()
 
-    return float(min(point_segment(a, b), point_segment(b, a)))
+    gap = float(min(point_segment(pa, b), point_segment(pb, a)))
+    return gap if far is None else min(gap, float(far))
+
+
+def outside_distance(points, polygon):
+    """The largest distance of `points` from the convex `polygon` (counter-clockwise) when they lie
+    outside it or on it: each point's distance to the nearest edge."""
+    q = np.roll(polygon, -1, axis=0)
+    e = q - polygon
+    t = np.clip(np.einsum("pek,ek->pe", points[:, None, :] - polygon[None, :, :], e) / np.einsum("ek,ek->e", e, e), 0, 1)
+    closest = polygon[None, :, :] + t[:, :, None] * e[None, :, :]
+    return float(np.linalg.norm(points[:, None, :] - closest, axis=2).min(axis=1).max())
 
 
 def main():
@@ -65,18 +93,27 @@ def main():
         shapes = [body_outline(b["shape"]) for b in run.case["bodies"]]
         n = len(shapes)
         reach = np.array([np.linalg.norm(s, axis=1).max() for s in shapes])
-        times = np.unique(rows["t"])
+        # Every eighth point of a curved outline: a polygon inside it, within slack[k] of every
+        # point of it; a pair's gap between these is at most slack[i] + slack[j] above the gap
+        # between the full outlines, so only pairs whose coarse gap minus that can beat the
+        # smallest gap so far are measured on the full outlines (the same figures, found sooner).
+        coarse = [s[::8] if len(s) >= 64 else s for s in shapes]
+        slack = np.array([max(outside_distance(s, c), 0.0) for s, c in zip(shapes, coarse)])
+        # The rows of each record together, by body: one sort instead of a search per record.
+        rows = rows[np.lexsort((rows["body"], rows["t"]))]
+        times, first, counts = np.unique(rows["t"], return_index=True, return_counts=True)
         (x0, x1), (y0, y1) = run.extent("x"), run.extent("y")
         periodic_x = run.case["domain"]["periodic_x"]
         worst_pair = (math.inf, None, None, None)
         worst_wall = (math.inf, None, None)
         top, mean = [], []
-        for t in times:
-            r = rows[rows["t"] == t]
-            r = r[np.argsort(r["body"])]
+        far = 4 * run.dx0  # gaps beyond it are reported as it (the contact acts below 2 dx0)
+        for t, i0, count in zip(times, first, counts):
+            r = rows[i0:i0 + count]
             if len(r) != n:
                 raise SystemExit(f"error: {run.dir}: {len(r)} body rows at t = {t}, the case has {n} bodies")
             pts = [placed_outline(shapes[k], r["x"][k], r["y"][k], r["theta"][k]) for k in range(n)]
+            cpts = [placed_outline(coarse[k], r["x"][k], r["y"][k], r["theta"][k]) for k in range(n)]
             for k in range(n):
                 lo, hi = pts[k].min(axis=0), pts[k].max(axis=0)
                 walls = [lo[1] - y0, y1 - hi[1]] + ([] if periodic_x else [lo[0] - x0, x1 - hi[0]])
@@ -87,7 +124,10 @@ def main():
             for i in range(n):
                 near = np.nonzero((np.hypot(cx[i + 1:] - cx[i], cy[i + 1:] - cy[i]) < reach[i] + reach[i + 1:] + 2 * run.dx0))[0]
                 for j in near + i + 1:
-                    g = signed_gap(pts[i], pts[j])
+                    centres = ((cx[i], cy[i]), reach[i], (cx[j], cy[j]), reach[j], far)
+                    if signed_gap(cpts[i], cpts[j], *centres) - slack[i] - slack[j] >= worst_pair[0]:
+                        continue
+                    g = signed_gap(pts[i], pts[j], *centres)
                     if g < worst_pair[0]:
                         worst_pair = (g, t, i, int(j))
             speed = np.hypot(r["vx"], r["vy"]) + np.abs(r["omega"]) * reach
