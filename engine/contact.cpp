@@ -188,7 +188,7 @@ void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<Contac
   const auto scale_of = [&](double weight) { return std::max(p.force_net_weights * weight, p.force_N_m); };
   // The tangential force along t for a contact whose surfaces slide at v_t along t: the spring
   // stretched by this step's v_t dt, capped at friction F_n (the slider then holds xi at the cap).
-  const auto tangential = [&](std::pair<int32_t, int32_t> key, double v_t, double normal_force, double scale) {
+  const auto tangential = [&](TangentialSprings::Key key, double v_t, double normal_force, double scale) {
     double xi = v_t * dt;
     if (before != nullptr) {
       const auto it = before->displacement.find(key);
@@ -207,24 +207,38 @@ void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<Contac
   const auto velocity_at = [](const RigidBody& b, Vec2 centre, Vec2 point) {
     return b.state.velocity + cross_z(b.state.angular_velocity, point - centre);
   };
-  // Walls: each plane pushes along its normal at the body's support point.
+  // Walls: each plane pushes along its normal at the body's support point, or at each corner
+  // within range.
+  std::vector<Vec2> corners;
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     RigidBody& b = bodies[k];
     const double scale = scale_of(net_weight(b, p.rho0, p.gravity));
     if (scale == 0) continue;
     for (std::size_t w = 0; w < planes.size(); ++w) {
       const ContactPlane& plane = planes[w];
-      const ContactGeometry g = body_plane_contact(b, plane);
-      if (g.gap >= p.range) continue;
-      const double normal_force = repulsion(g.gap, scale);
-      Vec2 f = normal_force * plane.normal;
-      if (friction) {
-        const Vec2 t{-plane.normal.y, plane.normal.x};
-        const double v_t = dot(velocity_at(b, b.state.position, g.point_a) - plane.velocity, t);
-        f += tangential({int32_t(k), -1 - int32_t(w)}, v_t, normal_force, scale) * t;
+      const auto touch = [&](Vec2 point, double gap, int32_t corner) {
+        const double normal_force = repulsion(gap, scale);
+        Vec2 f = normal_force * plane.normal;
+        if (friction) {
+          const Vec2 t{-plane.normal.y, plane.normal.x};
+          const double v_t = dot(velocity_at(b, b.state.position, point) - plane.velocity, t);
+          f += tangential({int32_t(k), -1 - int32_t(w), corner}, v_t, normal_force, scale) * t;
+        }
+        b.contact_force += f;
+        b.contact_torque += cross(point - b.state.position, f);
+      };
+      corners.clear();
+      b.shape->corner_supports(rotate(-1.0 * plane.normal, -b.state.angle), corners);
+      if (corners.empty()) {
+        const ContactGeometry g = body_plane_contact(b, plane);
+        if (g.gap < p.range) touch(g.point_a, g.gap, -1);
+        continue;
       }
-      b.contact_force += f;
-      b.contact_torque += cross(g.point_a - b.state.position, f);
+      for (std::size_t c = 0; c < corners.size(); ++c) {
+        const Vec2 point = b.to_world(corners[c]);
+        const double gap = dot(point - plane.point, plane.normal);
+        if (gap < p.range) touch(point, gap, int32_t(c));
+      }
     }
   }
   if (bodies.size() < 2) return;
@@ -245,7 +259,7 @@ void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<Contac
       // At the middle of the two contact points, equal and opposite: no couple between them.
       const Vec2 c = 0.5 * (g.point_a + g.point_b), t{-g.normal.y, g.normal.x};
       const double v_t = dot(velocity_at(b, b.state.position + image, c) - velocity_at(a, a.state.position, c), t);
-      const Vec2 ft = tangential({int32_t(ka), int32_t(kb)}, v_t, normal_force, scale) * t;  // on b
+      const Vec2 ft = tangential({int32_t(ka), int32_t(kb), -1}, v_t, normal_force, scale) * t;  // on b
       b.contact_force += ft;
       b.contact_torque += cross(c - (b.state.position + image), ft);
       a.contact_force += -1.0 * ft;

@@ -340,6 +340,10 @@ Vec2 ConvexPolygon::support(Vec2 d) const {
                            [&](Vec2 a, Vec2 b) { return dot(a, d) < dot(b, d); });
 }
 
+void ConvexPolygon::corner_supports(Vec2 /*direction*/, std::vector<Vec2>& out) const {
+  out.insert(out.end(), vertices_.begin(), vertices_.end());
+}
+
 SurfaceSamples ConvexPolygon::surface(double spacing) const {
   // Start at the highest vertex (the leftmost of equals), as the circle starts at its top.
   std::size_t first = 0;
@@ -419,6 +423,12 @@ double Rectangle::signed_distance(Vec2 local) const {
 Vec2 Rectangle::support(Vec2 d) const {
   const Vec2 core{(d.x < 0 ? -1 : 1) * (hx_ - rc_), (d.y < 0 ? -1 : 1) * (hy_ - rc_)};
   return core + rc_ * unit(d);
+}
+
+void Rectangle::corner_supports(Vec2 direction, std::vector<Vec2>& out) const {
+  const Vec2 arc = rc_ * unit(direction);
+  for (const Vec2 corner : {Vec2{-1, -1}, Vec2{1, -1}, Vec2{1, 1}, Vec2{-1, 1}})
+    out.push_back(Vec2{corner.x * (hx_ - rc_), corner.y * (hy_ - rc_)} + arc);
 }
 
 SurfaceSamples Rectangle::surface(double spacing) const {

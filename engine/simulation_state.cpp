@@ -147,8 +147,9 @@ void Simulation::save_state(CheckpointWriter& out) const {
   if (params_.contact_friction > 0) {  // the friction's memory: each contact's tangential spring
     out.put(uint64_t(tangential_springs_.displacement.size()));
     for (const auto& [key, xi] : tangential_springs_.displacement) {
-      out.put(key.first);
-      out.put(key.second);
+      out.put(std::get<0>(key));
+      out.put(std::get<1>(key));
+      out.put(std::get<2>(key));
       out.put(xi);
     }
   }
@@ -227,13 +228,14 @@ void Simulation::load_state(CheckpointReader& in) {
     for (uint64_t c = 0; c < contacts; ++c) {
       const auto a = in.get<int32_t>();
       const auto b = in.get<int32_t>();
+      const auto corner = in.get<int32_t>();
       const auto xi = in.get<double>();
       const auto body_count = int32_t(bodies.size());
       if (a < 0 || a >= body_count || b >= body_count || (b >= 0 && b <= a) ||
-          (b < 0 && -1 - b >= int32_t(contact_planes_.size())))
+          (b < 0 && -1 - b >= int32_t(contact_planes_.size())) || corner < -1 || (b >= 0 && corner != -1))
         in.fail("holds a friction spring between " + std::to_string(a) + " and " + std::to_string(b) +
                 ", not a body pair or a body and a contact plane of this case");
-      springs.displacement.emplace(std::pair{a, b}, xi);
+      springs.displacement.emplace(TangentialSprings::Key{a, b, corner}, xi);
     }
   }
   store_ = std::move(restored);

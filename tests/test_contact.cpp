@@ -267,7 +267,7 @@ TEST_CASE("contact: friction between two bodies is equal and opposite and has no
   const Vec2 t{-g.normal.y, g.normal.x};
   bodies[1].state.velocity = 0.5 * t;  // b slides along t relative to a
   TangentialSprings before, after;
-  before.displacement[{0, 1}] = 0.0;
+  before.displacement[{0, 1, -1}] = 0.0;
   add_contact_forces(bodies, {}, p, {}, &before, &after, 1.0);  // a long step: the slider caps it
   const Vec2 sum = bodies[0].contact_force + bodies[1].contact_force;
   CHECK(norm(sum) < 1e-12 * norm(bodies[1].contact_force));
@@ -278,7 +278,7 @@ TEST_CASE("contact: friction between two bodies is equal and opposite and has no
                        bodies[1].contact_torque + cross(bodies[1].state.position, bodies[1].contact_force);
   CHECK(std::abs(total) < 1e-12 * norm(bodies[1].contact_force));
   REQUIRE(after.displacement.size() == 1);
-  CHECK(after.displacement.at({0, 1}) == Approx(0.3 * fn / (2 * 10 * net_weight(bodies[1], 1000, {0, -9.81}) / 0.1)));
+  CHECK(after.displacement.at({0, 1, -1}) == Approx(0.3 * fn / (2 * 10 * net_weight(bodies[1], 1000, {0, -9.81}) / 0.1)));
   // Out of range: the contact is forgotten.
   bodies[1].state.position = {1, 1};
   add_contact_forces(bodies, {}, p, {}, &after, &before, 1.0);

@@ -421,3 +421,52 @@ TEST_CASE("contact runs: friction holds an ellipse on the floor under tilted gra
     CHECK(speed[0] < 0.01 * moved[1] * dx0 / 0.3);
   }
 }
+
+TEST_CASE("contact runs: a rectangle landing flat on the floor rests on both corners, without rocking",
+          "[contact][long]") {
+  // A 4 x 2 mm rectangle (rho_p = 2 rho_f) released tilted by 2 degrees, its low corner 0.83 mm
+  // (3.3 dx0) above the floor, with the
+  // contact range at 3 dx0: a flat face resting within 2 dx0 of a wall leaves a film of one
+  // particle layer under it, which the direct method does not survive. Against a wall a
+  // shape with corners touches at each corner within range (docs/method.md §8.4), so it comes to
+  // rest on both bottom corners, each carrying half its net weight: ((range - s) / range)^2 =
+  // 1/20, s = 3 (1 - sqrt(0.05)) dx0 = 2.329 dx0 (one support point would carry it all at
+  // 2.051 dx0, jumping from corner to corner as the body rocks). At rest: its speed, rotation
+  // included, below 1 % of its peak, and its angle within 0.01 degrees of flat.
+  const std::string text = R"({
+    "fluid": {"density_kg_m3": 1000, "nu_m2_s": 1e-5, "sound_speed_m_s": 1},
+    "domain": {"x_m": [0, 0.012], "y_m": [0, 0.008]},
+    "walls": [{"type": "box"}],
+    "gravity_m_s2": [0, -9.81],
+    "bodies": [{"shape": {"type": "rectangle", "size_m": [0.004, 0.002]}, "density_kg_m3": 2000,
+                "position_m": [0.006, 0.0019], "angle_rad": 0.035}],
+    "contact": {"range_dx0": 3},
+    "numerics": {"dx0_m": 2.5e-4},
+    "t_end_s": 0.8
+  })";
+  for (const std::string method : {"direct", "ib"}) {
+    INFO(method);
+    auto sim = build(text, method);
+    GapWatch watch;
+    double peak_speed = 0;
+    const auto speed = [&] {
+      const auto& b = sim->bodies()[0];
+      return norm(b.state.velocity) + std::abs(b.state.angular_velocity) * std::hypot(0.002, 0.001);
+    };
+    while (sim->time() < 0.8) {
+      sim->step();
+      watch.after_step(*sim);
+      peak_speed = std::max(peak_speed, speed());
+    }
+    const auto& b = sim->bodies()[0];
+    const double gap = sim->body_gaps().body_wall / sim->parameters().dx0;
+    const double tilt_deg = std::abs(std::remainder(b.state.angle, std::numbers::pi)) * 180 / std::numbers::pi;
+    std::printf("[contact runs] %s, rectangle on the floor at t = %.2f s: gap %.4f dx0 (two corners: 2.3292), tilt "
+                "%.2e degrees, speed %.2e of its peak %.3e m/s\n",
+                method.c_str(), sim->time(), gap, tilt_deg, speed() / peak_speed, peak_speed);
+    CHECK(watch.body_wall > 0);
+    CHECK(gap == Approx(3 * (1 - std::sqrt(0.05))).epsilon(0.005));
+    CHECK(tilt_deg < 0.01);
+    CHECK(speed() < 0.01 * peak_speed);
+  }
+}

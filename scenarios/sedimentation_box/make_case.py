@@ -10,7 +10,10 @@ as water, so that the bodies settle at a few cm/s (Reynolds numbers about one, M
 0.1 at c = 1 m/s) and the fluid's motion dies out within the run (its slowest mode decays at
 2 nu (pi / width)^2 = 1.3 /s). The contact force is raised to 100 net weights: a body at the
 bottom of the pile carries the weight of the ten rows above it, more than the default 10 net
-weights can hold off (which lets the pile squeeze the fluid out from under it). Eq. 13's viscous
+weights can hold off (which lets the pile squeeze the fluid out from under it), its range to
+3 dx0 (a flat side resting within 2 dx0 of the floor leaves one particle layer of fluid under it,
+which the direct method does not survive), and the contact has Coulomb friction 0.5: without it
+the pile has no angle of repose and keeps creeping (docs/validation.md 7.5). Eq. 13's viscous
 term is dropped at the box's four corner particles: with it the run stops at t = 1.85 s at a
 bottom corner (docs/method.md §7.7). Every body has at least 4 spacings on its smallest feature (half its thickness), and
 `ibsph check` finds every gap at least dx0 at the start.
@@ -60,10 +63,10 @@ case = {
     "walls": [{"type": "box"}],
     "gravity_m_s2": [0, -9.81],
     "bodies": bodies,
-    "contact": {"force_net_weights": 100},
+    "contact": {"force_net_weights": 100, "range_dx0": 3, "friction": 0.5},
     "numerics": {"dx0_m": DX0, "corner_viscous_term": False},
     "output": {"record_interval_s": 0.01, "snapshot_interval_s": 0.1},
-    "t_end_s": 15.0,
+    "t_end_s": 30.0,
 }
 out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "case.json")
 with open(out, "w") as f:
