@@ -41,11 +41,11 @@ class BodyShape {
   // the unit `direction` it lies (exact: a circle's radius, not a product of rounded components).
   [[nodiscard]] virtual Vec2 support(Vec2 direction) const = 0;
   [[nodiscard]] virtual double support_extent(Vec2 unit_direction) const { return dot(support(unit_direction), unit_direction); }
-  // The support points along `direction` (any length but zero) of the shape's corners, appended
-  // to `out`: a polygon's vertices, a rectangle's four corners (of each rounded corner its arc's
-  // support point); none for a smooth shape. A flat side against a wall then touches at both its
-  // ends, instead of at whichever end the support point picks (engine/contact.cpp).
-  virtual void corner_supports(Vec2 /*direction*/, std::vector<Vec2>& /*out*/) const {}
+  // The centres of the shape's corners, appended to `centres`, and their radius: a polygon's
+  // vertices (radius 0), a rectangle's four corners (the centres of its corner arcs when
+  // rounded); none for a smooth shape. A flat side then touches a wall or another flat side at
+  // both its ends, instead of at whichever end the one support point picks (engine/contact.cpp).
+  virtual double corners(std::vector<Vec2>& /*centres*/) const { return 0; }
   // Samples about `spacing` apart along the surface, each with its normal and the surface length
   // it stands for. Where the surface has a corner the corner's sample carries the two half
   // intervals it stands for: its normal is the mean of the two sides' normals weighted by them

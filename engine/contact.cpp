@@ -228,43 +228,75 @@ void add_contact_forces(std::vector<RigidBody>& bodies, const std::vector<Contac
         b.contact_torque += cross(point - b.state.position, f);
       };
       corners.clear();
-      b.shape->corner_supports(rotate(-1.0 * plane.normal, -b.state.angle), corners);
+      const double corner_radius = b.shape->corners(corners);
       if (corners.empty()) {
         const ContactGeometry g = body_plane_contact(b, plane);
         if (g.gap < p.range) touch(g.point_a, g.gap, -1);
         continue;
       }
       for (std::size_t c = 0; c < corners.size(); ++c) {
-        const Vec2 point = b.to_world(corners[c]);
+        const Vec2 point = b.to_world(corners[c]) - corner_radius * plane.normal;  // the arc's support point
         const double gap = dot(point - plane.point, plane.normal);
         if (gap < p.range) touch(point, gap, int32_t(c));
       }
     }
   }
   if (bodies.size() < 2) return;
+  std::vector<Vec2> corners_a, corners_b;
   for_each_near_body_pair(bodies, p.range, p.origin, box, [&](std::size_t ka, std::size_t kb, Vec2 image) {
     RigidBody& a = bodies[ka];
     RigidBody& b = bodies[kb];
     const double scale = scale_of(std::max(net_weight(a, p.rho0, p.gravity), net_weight(b, p.rho0, p.gravity)));
     if (scale == 0) return;
-    const ContactGeometry g = body_body_contact(a, b, image);
-    if (g.gap >= p.range) return;
-    const double normal_force = repulsion(g.gap, scale);
-    const Vec2 f = normal_force * g.normal;  // on b, from a
-    b.contact_force += f;
-    b.contact_torque += cross(g.point_b - (b.state.position + image), f);
-    a.contact_force += -1.0 * f;
-    a.contact_torque += cross(g.point_a - a.state.position, -1.0 * f);
-    if (friction) {
-      // At the middle of the two contact points, equal and opposite: no couple between them.
-      const Vec2 c = 0.5 * (g.point_a + g.point_b), t{-g.normal.y, g.normal.x};
-      const double v_t = dot(velocity_at(b, b.state.position + image, c) - velocity_at(a, a.state.position, c), t);
-      const Vec2 ft = tangential({int32_t(ka), int32_t(kb), -1}, v_t, normal_force, scale) * t;  // on b
-      b.contact_force += ft;
-      b.contact_torque += cross(c - (b.state.position + image), ft);
-      a.contact_force += -1.0 * ft;
-      a.contact_torque += cross(c - a.state.position, -1.0 * ft);
+    const Vec2 centre_b = b.state.position + image;
+    // One contact: gap g between point_a on a and point_b on b, normal from a to b.
+    const auto touch = [&](const ContactGeometry& g, int32_t corner) {
+      const double normal_force = repulsion(g.gap, scale);
+      const Vec2 f = normal_force * g.normal;  // on b, from a
+      b.contact_force += f;
+      b.contact_torque += cross(g.point_b - centre_b, f);
+      a.contact_force += -1.0 * f;
+      a.contact_torque += cross(g.point_a - a.state.position, -1.0 * f);
+      if (friction) {
+        // At the middle of the two contact points, equal and opposite: no couple between them.
+        const Vec2 c = 0.5 * (g.point_a + g.point_b), t{-g.normal.y, g.normal.x};
+        const double v_t = dot(velocity_at(b, centre_b, c) - velocity_at(a, a.state.position, c), t);
+        const Vec2 ft = tangential({int32_t(ka), int32_t(kb), corner}, v_t, normal_force, scale) * t;  // on b
+        b.contact_force += ft;
+        b.contact_torque += cross(c - centre_b, ft);
+        a.contact_force += -1.0 * ft;
+        a.contact_torque += cross(c - a.state.position, -1.0 * ft);
+      }
+    };
+    corners_a.clear();
+    corners_b.clear();
+    const double radius_a = a.shape->corners(corners_a), radius_b = b.shape->corners(corners_b);
+    if (corners_a.empty() || corners_b.empty()) {  // a smooth shape: one closest pair
+      const ContactGeometry g = body_body_contact(a, b, image);
+      if (g.gap < p.range) touch(g, -1);
+      return;
     }
+    // Two shapes with corners: each corner of either against the other shape, so that two flat
+    // sides resting on each other touch at their ends (vertex-face contacts).
+    const auto corner_against = [&](Vec2 centre, double radius, const RigidBody& other, Vec2 other_centre,
+                                    bool corner_on_a, int32_t key) {
+      const SurfacePoint sp = other.shape->closest_point(rotate(centre - other_centre, -other.state.angle));
+      const double gap = sp.signed_distance - radius;
+      if (gap >= p.range) return;
+      const Vec2 n_other = rotate(sp.normal, other.state.angle);  // out of `other`, toward the corner
+      ContactGeometry g;
+      g.gap = gap;
+      const Vec2 on_corner = centre - radius * n_other, on_other = other_centre + rotate(sp.point, other.state.angle);
+      g.normal = corner_on_a ? -1.0 * n_other : n_other;
+      g.point_a = corner_on_a ? on_corner : on_other;
+      g.point_b = corner_on_a ? on_other : on_corner;
+      touch(g, key);
+    };
+    for (std::size_t c = 0; c < corners_a.size(); ++c)
+      corner_against(a.to_world(corners_a[c]), radius_a, b, centre_b, true, int32_t(c));
+    for (std::size_t c = 0; c < corners_b.size(); ++c)
+      corner_against(centre_b + rotate(corners_b[c], b.state.angle), radius_b, a, a.state.position, false,
+                     -2 - int32_t(c));
   });
 }
 

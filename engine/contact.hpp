@@ -5,10 +5,12 @@
 // the contact normal, so that it exerts a torque:
 //     F = F0 ((range - s) / range)^2   for s < range (0 otherwise),
 // F0 = force_net_weights max(W_a, W_b), W = |M - rho0 A| |g| the body's net weight (a wall has
-// none), or force_N_m where that is larger. Against a wall a shape with corners (polygon,
-// rectangle) touches at every corner within range, each with the law above, so that a flat side
-// lying on the wall rests on both its ends (one support point would jump from end to end as the
-// body rocks, and rock it on). The gap is exact for separated convex shapes (GJK on
+// none), or force_N_m where that is larger. A shape with corners (polygon, rectangle) touches a
+// wall at every corner within range, and another shape with corners at every corner of either
+// within range of the other (vertex-face contacts), each with the law above, so that a flat side
+// lying on a wall or on another flat side rests on both its ends (the one closest pair would jump
+// from end to end as the body rocks, and rock it on). A smooth shape (circle, ellipse) has one
+// closest pair with anything. The gap is exact for separated convex shapes (GJK on
 // their support functions); for overlapping ones it is the deepest penetration of one surface's
 // samples into the other shape (negative).
 //
@@ -68,8 +70,8 @@ struct ContactParameters {
 };
 
 // The friction's memory: the tangential displacement of every contact within range, keyed by
-// (body a, body b, -1) with a < b, or by (body, -1 - plane, corner) (corner -1 for a smooth shape's
-// one support point). An ordered map: the same order, so the same checkpoint bytes, on every run.
+// (body a, body b, contact) with a < b (contact -1 for the one closest pair, c for a's corner c,
+// -2 - c for b's), or by (body, -1 - plane, corner) (corner -1 for a smooth shape's support point). An ordered map: the same order, so the same checkpoint bytes, on every run.
 struct TangentialSprings {
   using Key = std::tuple<int32_t, int32_t, int32_t>;
   std::map<Key, double> displacement;  // xi [m]

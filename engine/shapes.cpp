@@ -340,8 +340,9 @@ Vec2 ConvexPolygon::support(Vec2 d) const {
                            [&](Vec2 a, Vec2 b) { return dot(a, d) < dot(b, d); });
 }
 
-void ConvexPolygon::corner_supports(Vec2 /*direction*/, std::vector<Vec2>& out) const {
-  out.insert(out.end(), vertices_.begin(), vertices_.end());
+double ConvexPolygon::corners(std::vector<Vec2>& centres) const {
+  centres.insert(centres.end(), vertices_.begin(), vertices_.end());
+  return 0;
 }
 
 SurfaceSamples ConvexPolygon::surface(double spacing) const {
@@ -408,8 +409,9 @@ SurfacePoint Rectangle::closest_point(Vec2 p) const {
     consider(centre + rc_ * n, n);
   }
   const bool inside = q.x < hx_ && q.y < hy_ && (q.x <= ex || q.y <= ey || norm(out) < rc_);
-  // Outside a sharp corner the normal points from the corner to the point.
-  if (!inside && rc_ == 0 && q.x > hx_ && q.y > hy_) best.normal = unit(q - Vec2{hx_, hy_});
+  // Outside a sharp corner the normal points from the corner to the point (also on the lines of
+  // the two sides beyond it, where both sides' ends are equally near).
+  if (!inside && rc_ == 0 && q.x >= hx_ && q.y >= hy_ && (q.x > hx_ || q.y > hy_)) best.normal = unit(q - Vec2{hx_, hy_});
   const double sx = p.x < 0 ? -1 : 1, sy = p.y < 0 ? -1 : 1;
   return {{sx * best.point.x, sy * best.point.y}, {sx * best.normal.x, sy * best.normal.y},
           inside ? -best_distance : best_distance};
@@ -425,10 +427,10 @@ Vec2 Rectangle::support(Vec2 d) const {
   return core + rc_ * unit(d);
 }
 
-void Rectangle::corner_supports(Vec2 direction, std::vector<Vec2>& out) const {
-  const Vec2 arc = rc_ * unit(direction);
+double Rectangle::corners(std::vector<Vec2>& centres) const {
   for (const Vec2 corner : {Vec2{-1, -1}, Vec2{1, -1}, Vec2{1, 1}, Vec2{-1, 1}})
-    out.push_back(Vec2{corner.x * (hx_ - rc_), corner.y * (hy_ - rc_)} + arc);
+    centres.push_back(Vec2{corner.x * (hx_ - rc_), corner.y * (hy_ - rc_)});
+  return rc_;
 }
 
 SurfaceSamples Rectangle::surface(double spacing) const {

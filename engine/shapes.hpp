@@ -69,7 +69,7 @@ class ConvexPolygon final : public BodyShape {
   [[nodiscard]] bool contains(Vec2 local) const override;
   [[nodiscard]] SurfacePoint closest_point(Vec2 local) const override;
   [[nodiscard]] Vec2 support(Vec2 direction) const override;
-  void corner_supports(Vec2 direction, std::vector<Vec2>& out) const override;
+  double corners(std::vector<Vec2>& centres) const override;
   // Each side in round(length / spacing) equal intervals (at least 1), the vertices included; a
   // vertex's sample carries the half intervals on both sides (body_shape.hpp).
   [[nodiscard]] SurfaceSamples surface(double spacing) const override;
@@ -96,7 +96,7 @@ class Rectangle final : public BodyShape {
   [[nodiscard]] double signed_distance(Vec2 local) const override;
   [[nodiscard]] SurfacePoint closest_point(Vec2 local) const override;
   [[nodiscard]] Vec2 support(Vec2 direction) const override;
-  void corner_supports(Vec2 direction, std::vector<Vec2>& out) const override;
+  double corners(std::vector<Vec2>& centres) const override;
   // Sharp corners: as a polygon. Rounded: N = round(perimeter / spacing) points equally spaced in
   // arc length, the first at the top centre, normals and lengths as the ellipse's.
   [[nodiscard]] SurfaceSamples surface(double spacing) const override;

@@ -232,7 +232,7 @@ void Simulation::load_state(CheckpointReader& in) {
       const auto xi = in.get<double>();
       const auto body_count = int32_t(bodies.size());
       if (a < 0 || a >= body_count || b >= body_count || (b >= 0 && b <= a) ||
-          (b < 0 && -1 - b >= int32_t(contact_planes_.size())) || corner < -1 || (b >= 0 && corner != -1))
+          (b < 0 && -1 - b >= int32_t(contact_planes_.size())) || (b < 0 && corner < -1))
         in.fail("holds a friction spring between " + std::to_string(a) + " and " + std::to_string(b) +
                 ", not a body pair or a body and a contact plane of this case");
       springs.displacement.emplace(TangentialSprings::Key{a, b, corner}, xi);

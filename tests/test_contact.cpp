@@ -284,3 +284,31 @@ TEST_CASE("contact: friction between two bodies is equal and opposite and has no
   add_contact_forces(bodies, {}, p, {}, &after, &before, 1.0);
   CHECK(before.displacement.empty());
 }
+
+TEST_CASE("contact: two flat sides resting on each other touch at both ends, with a torque that levels them",
+          "[contact]") {
+  // Two 0.4 x 0.1 rectangles stacked, their long sides 0.05 apart (range 0.1): each body's two
+  // corners on that side are within range of the other's side (corner above corner: the normal
+  // from the corner below to the one above is vertical), so four contacts at the gap, each with
+  // the law of docs/method.md §8.4, equal and opposite and without torque when aligned. With the
+  // upper one turned by -0.05 rad (its right end lower) the right contacts are the stronger: the
+  // torque turns it back (positive), and the upper body is pushed up by more than when aligned.
+  const ContactParameters p{0.1, 10, 0, {0, -9.81}, 1000, {}};
+  const auto shape = std::make_shared<Rectangle>(0.2, 0.05);
+  std::vector<RigidBody> bodies{body(shape, {0, 0}, 0), body(shape, {0, 0.15}, 0)};
+  add_contact_forces(bodies, {}, p, {});
+  const double f0 = 10 * net_weight(bodies[0], 1000, {0, -9.81});
+  CHECK(bodies[1].contact_force.y == Approx(4 * f0 * 0.25));  // four contacts at gap 0.05 of 0.1
+  CHECK(std::abs(bodies[1].contact_force.x) < 1e-12 * f0);
+  CHECK(std::abs(bodies[1].contact_torque) < 1e-12 * f0);
+  CHECK(norm(bodies[0].contact_force + bodies[1].contact_force) < 1e-12 * f0);
+  std::vector<RigidBody> tilted{body(shape, {0, 0}, 0), body(shape, {0, 0.15}, -0.05)};
+  add_contact_forces(tilted, {}, p, {});
+  CHECK(tilted[1].contact_torque > 0);
+  CHECK(tilted[1].contact_force.y > bodies[1].contact_force.y);
+  // A circle against a side: still the one closest pair.
+  std::vector<RigidBody> round{body(shape, {0, 0}, 0), body(std::make_shared<Circle>(0.05), {0.03, 0.15}, 0)};
+  add_contact_forces(round, {}, p, {});
+  CHECK(round[1].contact_force.y == Approx(f0 * 0.25));
+  CHECK(round[1].contact_force.x == Approx(0).margin(1e-12 * f0));
+}
