@@ -38,6 +38,29 @@ struct GapWatch {
   }
 };
 
+// A one-body case run to t_end by a method, with the gaps watched after every step and the
+// body's largest speed |V| + |Omega| reach over the run.
+struct LandingRun {
+  std::unique_ptr<Simulation> sim;
+  GapWatch watch;
+  double peak_speed = 0;
+  double reach = 0;
+  [[nodiscard]] double speed() const {
+    const auto& b = sim->bodies()[0];
+    return norm(b.state.velocity) + std::abs(b.state.angular_velocity) * reach;
+  }
+};
+
+LandingRun run_landing(const std::string& text, const std::string& method, double t_end, double reach) {
+  LandingRun r{build(text, method), {}, 0, reach};
+  while (r.sim->time() < t_end) {
+    r.sim->step();
+    r.watch.after_step(*r.sim);
+    r.peak_speed = std::max(r.peak_speed, r.speed());
+  }
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("contact runs: a run stops at the step where two bodies, or a body and a wall, meet", "[contact][long]") {
@@ -180,18 +203,11 @@ TEST_CASE("contact runs: an ellipse landing tilted on the floor comes to rest ly
   })";
   for (const std::string method : {"direct", "ib"}) {
     INFO(method);
-    auto sim = build(text, method);
-    GapWatch watch;
-    double peak_speed = 0;
-    const auto speed = [&] {
-      const auto& b = sim->bodies()[0];
-      return norm(b.state.velocity) + std::abs(b.state.angular_velocity) * 0.002;
-    };
-    while (sim->time() < 1.0) {
-      sim->step();
-      watch.after_step(*sim);
-      peak_speed = std::max(peak_speed, speed());
-    }
+    const LandingRun run = run_landing(text, method, 1.0, 0.002);
+    const auto& sim = run.sim;
+    const auto& watch = run.watch;
+    const double peak_speed = run.peak_speed;
+    const auto speed = [&] { return run.speed(); };
     const auto& b = sim->bodies()[0];
     // The angle of the major axis from the floor, folded into [0, 90] degrees.
     const double turned = std::remainder(b.state.angle, std::numbers::pi);
@@ -446,18 +462,11 @@ TEST_CASE("contact runs: a rectangle landing flat on the floor rests on both cor
   })";
   for (const std::string method : {"direct", "ib"}) {
     INFO(method);
-    auto sim = build(text, method);
-    GapWatch watch;
-    double peak_speed = 0;
-    const auto speed = [&] {
-      const auto& b = sim->bodies()[0];
-      return norm(b.state.velocity) + std::abs(b.state.angular_velocity) * std::hypot(0.002, 0.001);
-    };
-    while (sim->time() < 0.8) {
-      sim->step();
-      watch.after_step(*sim);
-      peak_speed = std::max(peak_speed, speed());
-    }
+    const LandingRun run = run_landing(text, method, 0.8, std::hypot(0.002, 0.001));
+    const auto& sim = run.sim;
+    const auto& watch = run.watch;
+    const double peak_speed = run.peak_speed;
+    const auto speed = [&] { return run.speed(); };
     const auto& b = sim->bodies()[0];
     const double gap = sim->body_gaps().body_wall / sim->parameters().dx0;
     const double tilt_deg = std::abs(std::remainder(b.state.angle, std::numbers::pi)) * 180 / std::numbers::pi;
