@@ -71,7 +71,8 @@ struct ContactParameters {
 
 // The friction's memory: the tangential displacement of every contact within range, keyed by
 // (body a, body b, contact) with a < b (contact -1 for the one closest pair, c for a's corner c,
-// -2 - c for b's), or by (body, -1 - plane, corner) (corner -1 for a smooth shape's support point). An ordered map: the same order, so the same checkpoint bytes, on every run.
+// -2 - c for b's), or by (body, -1 - plane, corner) (corner -1 for a smooth shape's support
+// point). An ordered map: the same order, so the same checkpoint bytes, on every run.
 struct TangentialSprings {
   using Key = std::tuple<int32_t, int32_t, int32_t>;
   std::map<Key, double> displacement;  // xi [m]
