@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
@@ -239,6 +240,40 @@ CheckpointReader open_checkpoint(const RunSettings& settings, const json& case_j
           "); resume with the case and flags of the interrupted run");
 }
 
+// A run that completed removed its checkpoint; its run.json says so. Resuming it to an end it has
+// reached is nothing to do (true); to a later end it is refused: nothing is left to continue from.
+// False when the folder holds no completed run (the checkpoint is then read and checked as usual).
+bool resume_finds_completed_run(const RunSettings& settings, const json& case_json) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(checkpoint_path(settings), ec)) return false;
+  std::ifstream in(settings.out / "run.json");
+  if (!in) return false;
+  json run;
+  try {
+    run = json::parse(in);
+  } catch (const json::exception&) {
+    return false;
+  }
+  if (!run.is_object() || run.value("status", "") != "completed" || !run.contains("case") ||
+      !run.contains("t_end_reached") || !run["t_end_reached"].is_number()) {
+    return false;
+  }
+  const auto without_end = [](json c) {
+    if (c.is_object()) c.erase("t_end_s");
+    return c;
+  };
+  if (without_end(run["case"]) != without_end(case_json)) {
+    throw std::invalid_argument("--resume " + settings.out.string() +
+                                ": the run there completed (run.json) for another case; nothing to resume");
+  }
+  const double reached = run["t_end_reached"].get<double>();
+  if (settings.t_end <= reached) return true;
+  throw std::invalid_argument("t_end_s = " + format_number(settings.t_end) + ": the run in " + settings.out.string() +
+                              " completed at t = " + format_number(reached) +
+                              " s and a completed run keeps no checkpoint; run the case anew to the later end");
+}
+
 }  // namespace
 
 void prepare_output_folder(const RunSettings& settings, const json& case_json) {
@@ -248,6 +283,7 @@ void prepare_output_folder(const RunSettings& settings, const json& case_json) {
     if (!fs::is_directory(settings.out, ec)) {
       throw std::invalid_argument("--resume " + settings.out.string() + ": no such output folder");
     }
+    if (resume_finds_completed_run(settings, case_json)) return;
     (void)open_checkpoint(settings, case_json);
     return;
   }
@@ -265,6 +301,11 @@ void prepare_output_folder(const RunSettings& settings, const json& case_json) {
 int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_json) {
   namespace fs = std::filesystem;
   if (!settings.resume) prepare_output_folder(settings, case_json);
+  if (settings.resume && resume_finds_completed_run(settings, case_json)) {
+    std::cerr << "the run in " << settings.out.string() << " has completed to t_end_s = "
+              << format_number(settings.t_end) << " s; nothing to resume\n";
+    return 0;
+  }
   const StopSignals signals;  // from here on SIGINT / SIGTERM stop the run after its current step
   const auto start = Clock::now();
   npy::RecordTable bodies = make_body_table();
@@ -416,8 +457,6 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
     progress.update(sim, true);
     progress.finish();
     if (snapshots.rows() == 0 || snapshots.column<double>("t").back() < sim.time()) snapshot();
-    std::error_code ec;
-    fs::remove(checkpoint_path(settings), ec);  // nothing left to resume
     run["status"] = "completed";
   } catch (const BlowUpError& e) {
     progress.finish();
@@ -439,6 +478,9 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
   run["t_end_reached"] = sim.time();
   run["wall_seconds"] = wall_seconds();
   write_run();
+  // Only once run.json says completed: a kill before this leaves the checkpoint to resume from.
+  std::error_code ec;
+  if (status == 0) fs::remove(checkpoint_path(settings), ec);
   return status;
 }
 

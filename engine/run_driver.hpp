@@ -49,7 +49,8 @@ struct RunSettings {
 // (std::invalid_argument) a path that is not a folder, or a folder that exists and is not empty
 // unless settings.overwrite. A resumed run: refuses (CheckpointError, an std::invalid_argument) a
 // missing, truncated, corrupted or foreign out/checkpoint.bin, or one written for another case
-// (the message names the keys that differ). Writes nothing.
+// (the message names the keys that differ); a completed run (no checkpoint, run.json "completed")
+// passes when resumed to the end it reached and is refused for a later end. Writes nothing.
 void prepare_output_folder(const RunSettings& settings, const json& case_json);
 
 // Outcome codes the scenario binaries return: 0 done, 3 numerical blow-up, 128 + the signal

@@ -36,6 +36,8 @@ if(IBSPH_SANITIZE)
   set(IBSPH_TEST_SPEC TEST_SPEC "~[long]~[scenario]~[.]")
 endif()
 catch_discover_tests(ibsph_tests ${IBSPH_TEST_SPEC} PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+add_test(NAME "test names: none holds a semicolon (ctest would cut it into entries that run nothing)"
+         COMMAND ${CMAKE_COMMAND} -DTESTS=$<TARGET_FILE:ibsph_tests> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
 
 # The engine as an installed package, used by a program outside the tree (tests/install_example).
 # Not in the sanitizer build (the example is compiled without the sanitizers' runtime).

@@ -351,7 +351,7 @@ TEST_CASE("contact runs: particles on top of each other are refused before the f
   }
 }
 
-TEST_CASE("contact runs: friction holds an ellipse on the floor under tilted gravity; frictionless it slides",
+TEST_CASE("contact runs: friction holds an ellipse on the floor under tilted gravity, and without friction it slides",
           "[contact][long]") {
   // An ellipse of aspect 2 (semi-axes 2 and 1 mm) lying flat on the floor at the gap where the
   // repulsion carries its weight, gravity tilted by alpha = atan(0.2) (the fluid feels none: the

@@ -286,7 +286,7 @@ TEST_CASE("reliability: falling_cylinder stopped by SIGINT or SIGTERM and resume
   std::printf("falling_cylinder interruption test: %.1f s\n", seconds_since(t0));
 }
 
-TEST_CASE("reliability: a run resumed with a later --t-end ends with the bytes of a run to that end; an end "
+TEST_CASE("reliability: a run resumed with a later --t-end ends with the bytes of a run to that end, and an end "
           "before the checkpoint is refused",
           "[reliability][scenario]") {
   // The end time is not part of the physics: a run stopped on its way to t = 0.006 s and resumed
@@ -319,6 +319,42 @@ TEST_CASE("reliability: a run resumed with a later --t-end ends with the bytes o
   REQUIRE(second.exit_code == 0);
   require_same_outputs(out, whole);
   CHECK(read_json(out / "run.json")["case"]["t_end_s"] == 0.01);
+}
+
+TEST_CASE("reliability: resuming a completed run to the end it reached does nothing, and to a later end or for "
+          "another case, it is refused and nothing is touched",
+          "[reliability][scenario]") {
+  // A completed run keeps no checkpoint; a kill between its last write and its exit leaves such a
+  // folder, so a resume there must neither fail nor rewrite anything.
+  TempDir dir;
+  const std::vector<std::string> base{"--dx", "2.5e-4", "--snapshot-interval", "0.004", "--quiet"};
+  const fs::path out = dir / "done";
+  const auto with = [&](const std::vector<std::string>& extra) {
+    return base + extra + std::vector<std::string>{"--resume", out.string()};
+  };
+  REQUIRE(run(falling_cylinder, base + std::vector<std::string>{"--t-end", "0.005", "--out", out.string()}, dir)
+              .exit_code == 0);
+  REQUIRE_FALSE(fs::exists(out / "checkpoint.bin"));
+  const std::string run_json = read_bytes(out / "run.json"), bodies = read_bytes(out / "bodies.npy");
+  const auto untouched = [&] { return read_bytes(out / "run.json") == run_json && read_bytes(out / "bodies.npy") == bodies; };
+
+  const Outcome same = run(falling_cylinder, with({"--t-end", "0.005"}), dir);
+  INFO("same-end stderr: " << same.stderr_text);
+  CHECK(same.exit_code == 0);
+  CHECK_THAT(same.stderr_text, Contains("has completed") && Contains("nothing to resume"));
+  CHECK(untouched());
+
+  const Outcome later = run(falling_cylinder, with({"--t-end", "0.01"}), dir);
+  INFO("later-end stderr: " << later.stderr_text);
+  CHECK(later.exit_code == 2);
+  CHECK_THAT(later.stderr_text, Contains("t_end_s = 0.01") && Contains("keeps no checkpoint"));
+  CHECK(untouched());
+
+  const Outcome other = run(falling_cylinder, with({"--t-end", "0.005", "--output-interval", "0.002"}), dir);
+  INFO("other-case stderr: " << other.stderr_text);
+  CHECK(other.exit_code == 2);
+  CHECK_THAT(other.stderr_text, Contains("for another case"));
+  CHECK(untouched());
 }
 
 TEST_CASE("reliability: couette_migration stopped by SIGINT or killed by SIGKILL and resumed ends with the bytes "
