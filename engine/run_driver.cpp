@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -208,24 +209,30 @@ void list_differences(const json& was, const json& now, const std::string& path,
   }
 }
 
+// The case without its end time, which is not part of the physics: a run may be resumed to a
+// later end than the one it was started for.
+json without_end(json c) {
+  if (c.is_object()) c.erase("t_end_s");
+  return c;
+}
+
 // Reads the checkpoint and checks it was written for this case; the reader is left at the
-// solver's state.
-CheckpointReader open_checkpoint(const RunSettings& settings, const json& case_json) {
+// solver's state. `stored_t_end`, if given, receives the end time of the run that wrote it.
+CheckpointReader open_checkpoint(const RunSettings& settings, const json& case_json, double* stored_t_end = nullptr) {
   CheckpointReader in = read_checkpoint_file(checkpoint_path(settings));
   const std::string stored = in.get_string();
-  const std::string current = case_json.dump();
-  if (stored == current) return in;
   json old;
   try {
     old = json::parse(stored);
   } catch (const json::exception&) {
     in.fail("unreadable case");
   }
-  // The end time is not part of the physics: a run may be resumed to a later (or earlier) end.
-  const auto without_end = [](json c) {
-    if (c.is_object()) c.erase("t_end_s");
-    return c;
-  };
+  if (stored_t_end != nullptr) {
+    *stored_t_end = old.is_object() && old.contains("t_end_s") && old["t_end_s"].is_number()
+                        ? old["t_end_s"].get<double>()
+                        : std::numeric_limits<double>::quiet_NaN();
+  }
+  if (stored == case_json.dump()) return in;
   if (without_end(old) == without_end(case_json)) return in;
   if (old.is_object() && case_json.is_object() && old.value("name", "") != case_json.value("name", "")) {
     in.fail("was written by the case " + old.value("name", std::string("?")) + ", not by " +
@@ -240,13 +247,10 @@ CheckpointReader open_checkpoint(const RunSettings& settings, const json& case_j
           "); resume with the case and flags of the interrupted run");
 }
 
-// A run that completed removed its checkpoint; its run.json says so. Resuming it to an end it has
-// reached is nothing to do (true); to a later end it is refused: nothing is left to continue from.
-// False when the folder holds no completed run (the checkpoint is then read and checked as usual).
+// A completed run's run.json says "completed"; its checkpoint (kept) is the state at its end.
+// Resuming it to that same end is nothing to do (true), to an earlier one is refused, to a later
+// one continues from the checkpoint (false, as for a folder that holds no completed run).
 bool resume_finds_completed_run(const RunSettings& settings, const json& case_json) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(checkpoint_path(settings), ec)) return false;
   std::ifstream in(settings.out / "run.json");
   if (!in) return false;
   json run;
@@ -256,22 +260,21 @@ bool resume_finds_completed_run(const RunSettings& settings, const json& case_js
     return false;
   }
   if (!run.is_object() || run.value("status", "") != "completed" || !run.contains("case") ||
-      !run.contains("t_end_reached") || !run["t_end_reached"].is_number()) {
+      !run["case"].is_object() || !run["case"].contains("t_end_s") || !run["case"]["t_end_s"].is_number()) {
     return false;
   }
-  const auto without_end = [](json c) {
-    if (c.is_object()) c.erase("t_end_s");
-    return c;
-  };
   if (without_end(run["case"]) != without_end(case_json)) {
     throw std::invalid_argument("--resume " + settings.out.string() +
                                 ": the run there completed (run.json) for another case; nothing to resume");
   }
-  const double reached = run["t_end_reached"].get<double>();
-  if (settings.t_end <= reached) return true;
-  throw std::invalid_argument("t_end_s = " + format_number(settings.t_end) + ": the run in " + settings.out.string() +
-                              " completed at t = " + format_number(reached) +
-                              " s and a completed run keeps no checkpoint; run the case anew to the later end");
+  const double end = run["case"]["t_end_s"].get<double>();
+  if (settings.t_end == end) return true;
+  if (settings.t_end < end) {
+    throw std::invalid_argument("t_end_s = " + format_number(settings.t_end) + ": the run in " +
+                                settings.out.string() + " completed to t_end_s = " + format_number(end) +
+                                " s; a resumed run must end later than that");
+  }
+  return false;
 }
 
 }  // namespace
@@ -303,7 +306,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
   if (!settings.resume) prepare_output_folder(settings, case_json);
   if (settings.resume && resume_finds_completed_run(settings, case_json)) {
     std::cerr << "the run in " << settings.out.string() << " has completed to t_end_s = "
-              << format_number(settings.t_end) << " s; nothing to resume\n";
+              << format_number(settings.t_end) << " s; nothing to resume (a later --t-end continues it)\n";
     return 0;
   }
   const StopSignals signals;  // from here on SIGINT / SIGTERM stop the run after its current step
@@ -318,7 +321,8 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
   int64_t resumes = 0;
   if (settings.resume) {
     // Everything is read and checked before anything is written.
-    CheckpointReader in = open_checkpoint(settings, case_json);
+    double checkpoint_end = 0;  // the end of the run that wrote the checkpoint
+    CheckpointReader in = open_checkpoint(settings, case_json, &checkpoint_end);
     sim.load_state(in);
     next_record = in.get<double>();
     next_snapshot = in.get<double>();
@@ -329,7 +333,10 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
     get_table(in, fluid, "the fluid table");
     get_table(in, snapshots, "the snapshots table");
     if (!in.at_end()) in.fail("has trailing bytes (written by another engine version?)");
-    if (!(settings.t_end > sim.time())) {
+    // A checkpoint at or past the end it was written for is the last one of a run that reached
+    // its end (killed before it finished its outputs): resumed to that end, it only finishes them.
+    const bool finishing = settings.t_end == checkpoint_end && sim.time() >= settings.t_end;
+    if (!(settings.t_end > sim.time()) && !finishing) {
       throw std::invalid_argument("t_end_s = " + format_number(settings.t_end) + ": the checkpoint in " +
                                   settings.out.string() + " is at t = " + format_number(sim.time()) +
                                   " s; a resumed run must end later than that");
@@ -367,7 +374,13 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
     fluid.write(settings.out / "fluid.npy");
   };
   std::optional<vtk::SnapshotSeries> vtk_series;
-  if (settings.vtk) vtk_series.emplace(settings.out / "vtk");
+  if (settings.vtk) {
+    vtk_series.emplace(settings.out / "vtk");
+    // A resumed run's collections list the snapshots written before it, too.
+    const auto index = snapshots.column<int32_t>("index");
+    const auto time = snapshots.column<double>("t");
+    for (std::size_t k = 0; k < snapshots.rows(); ++k) vtk_series->restore(index[k], time[k]);
+  }
   const auto snapshot = [&] {
     const auto index = static_cast<int32_t>(snapshots.rows());
     char name[64];
@@ -409,10 +422,11 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
   Progress progress(settings.quiet, t_start, settings.t_end);
   progress.start(sim);
   int status = 0;
+  int64_t checkpoint_step = settings.resume ? sim.steps() : -1;  // the step of the checkpoint on disk
   try {
     while (sim.time() < settings.t_end) {
       sim.step();
-      if (sim.time() >= next_record || sim.time() >= settings.t_end) {
+      if (sim.time() >= next_record) {
         record_bodies(sim, bodies);
         record_fluid(sim, fluid);
         // An interval of 0 records every step: next_record stays at or below the time.
@@ -428,6 +442,7 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
         while (next_checkpoint <= sim.time()) next_checkpoint += settings.checkpoint_interval;
         write_checkpoint();
         checkpointed = true;
+        checkpoint_step = sim.steps();
       }
       // The hidden test hook goes through the real signal path: handler, flag, check.
       if (settings.debug_stop_after_steps > 0 && sim.steps() == settings.debug_stop_after_steps) std::raise(SIGINT);
@@ -456,7 +471,15 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
     }
     progress.update(sim, true);
     progress.finish();
+    // The end's checkpoint is taken before the end's own record and snapshot (off the schedules),
+    // so that a resume to a later end continues as if the run had never stopped.
+    if (checkpoint_step != sim.steps()) write_checkpoint();
+    if (fluid.rows() == 0 || fluid.column<double>("t").back() < sim.time()) {
+      record_bodies(sim, bodies);
+      record_fluid(sim, fluid);
+    }
     if (snapshots.rows() == 0 || snapshots.column<double>("t").back() < sim.time()) snapshot();
+    write_tables();
     run["status"] = "completed";
   } catch (const BlowUpError& e) {
     progress.finish();
@@ -478,9 +501,6 @@ int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_js
   run["t_end_reached"] = sim.time();
   run["wall_seconds"] = wall_seconds();
   write_run();
-  // Only once run.json says completed: a kill before this leaves the checkpoint to resume from.
-  std::error_code ec;
-  if (status == 0) fs::remove(checkpoint_path(settings), ec);
   return status;
 }
 

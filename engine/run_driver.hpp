@@ -37,7 +37,7 @@ struct RunSettings {
   double t_end = 0;              // [s]
   double output_interval = 0;    // body records every this many seconds [s] (0 = every step)
   double snapshot_interval = 0;  // particle snapshots every this many seconds [s] (0 = none but the first and last)
-  double checkpoint_interval = 0;  // OUT/checkpoint.bin every this many simulated seconds [s] (0 = only on a signal)
+  double checkpoint_interval = 0;  // OUT/checkpoint.bin every this many simulated seconds [s] (0 = on a signal and at the end)
   bool overwrite = false;        // allow a non-empty output folder
   bool resume = false;           // continue the run in `out` from out/checkpoint.bin
   bool quiet = false;            // no progress line
@@ -49,8 +49,8 @@ struct RunSettings {
 // (std::invalid_argument) a path that is not a folder, or a folder that exists and is not empty
 // unless settings.overwrite. A resumed run: refuses (CheckpointError, an std::invalid_argument) a
 // missing, truncated, corrupted or foreign out/checkpoint.bin, or one written for another case
-// (the message names the keys that differ); a completed run (no checkpoint, run.json "completed")
-// passes when resumed to the end it reached and is refused for a later end. Writes nothing.
+// (the message names the keys that differ); a completed run (run.json "completed") resumed to its
+// own end passes (run_to_end then does nothing), to an earlier end is refused. Writes nothing.
 void prepare_output_folder(const RunSettings& settings, const json& case_json);
 
 // Outcome codes the scenario binaries return: 0 done, 3 numerical blow-up, 128 + the signal
@@ -64,7 +64,8 @@ inline constexpr int exit_sigterm = 143;
 // `sim` must be built exactly as for the interrupted run; its state, and the driver's, are then loaded from the checkpoint (a
 // mismatch is a CheckpointError, thrown before anything is written). Returns 0, exit_blow_up
 // after writing the last good snapshot and the message (also printed on stderr), or exit_sigint /
-// exit_sigterm after writing the checkpoint.
+// exit_sigterm after writing the checkpoint. A run that reaches its end keeps a checkpoint of its
+// last step, from which a resume to a later end continues with the bytes of a run made to it.
 int run_to_end(Simulation& sim, const RunSettings& settings, const json& case_json);
 
 }  // namespace ibsph

@@ -302,10 +302,23 @@ SnapshotSeries::SnapshotSeries(const fs::path& dir)
   fs::create_directories(dir_);
 }
 
-void SnapshotSeries::write(const Simulation& sim, int index) {
+namespace {
+std::pair<std::string, std::string> snapshot_files(int index) {
   char particles[64], bodies[64];
   std::snprintf(particles, sizeof particles, "particles_%06d.vtp", index);
   std::snprintf(bodies, sizeof bodies, "bodies_%06d.vtp", index);
+  return {particles, bodies};
+}
+}  // namespace
+
+void SnapshotSeries::restore(int index, double time) {
+  const auto [particles, bodies] = snapshot_files(index);
+  particles_.restore(time, particles);
+  bodies_.restore(time, bodies);
+}
+
+void SnapshotSeries::write(const Simulation& sim, int index) {
+  const auto [particles, bodies] = snapshot_files(index);
   write_particles(dir_ / particles, sim);
   write_bodies(dir_ / bodies, sim);
   particles_.add(sim.time(), particles);

@@ -83,6 +83,8 @@ class Collection {
  public:
   explicit Collection(std::filesystem::path path) : path_(std::move(path)) {}
   void add(double time, const std::string& file);
+  // Lists a file already written (a resumed run's earlier snapshots) without rewriting anything.
+  void restore(double time, const std::string& file) { entries_.emplace_back(time, file); }
   void write() const;
   [[nodiscard]] std::size_t size() const { return entries_.size(); }
 
@@ -99,6 +101,9 @@ class SnapshotSeries {
   explicit SnapshotSeries(const std::filesystem::path& dir);  // creates DIR
   // Writes the two .vtp files of snapshot `index`, then rewrites both collections.
   void write(const Simulation& sim, int index);
+  // Lists snapshot `index` at `time`, written before a resume, in both collections (no file is
+  // written: the next write() lists it again with the new one).
+  void restore(int index, double time);
 
  private:
   std::filesystem::path dir_;

@@ -230,7 +230,7 @@ TEST_CASE("reliability: falling_cylinder stopped by SIGINT or SIGTERM and resume
   REQUIRE(run(falling_cylinder, falling_case + std::vector<std::string>{"--out", whole.string()}, dir).exit_code == 0);
   const int steps = read_json(whole / "run.json")["steps"];
   REQUIRE(steps > 10);
-  REQUIRE(!fs::exists(whole / "checkpoint.bin"));  // a completed run leaves no checkpoint
+  REQUIRE(fs::exists(whole / "checkpoint.bin"));  // a completed run keeps its end's checkpoint
 
   {  // SIGINT raised at a random step (the hidden --debug-stop-after-steps goes through the handler)
     const int stop = random_between(1, steps - 1);
@@ -249,7 +249,6 @@ TEST_CASE("reliability: falling_cylinder stopped by SIGINT or SIGTERM and resume
     REQUIRE(second.exit_code == 0);
     require_same_outputs(out, whole);
     REQUIRE(read_json(out / "run.json")["status"] == "completed");
-    REQUIRE(!fs::exists(out / "checkpoint.bin"));
     std::printf("falling_cylinder: SIGINT after step %d of %d, resumed: bodies.npy and snapshots byte-identical\n",
                 stop, steps);
   }
@@ -321,40 +320,87 @@ TEST_CASE("reliability: a run resumed with a later --t-end ends with the bytes o
   CHECK(read_json(out / "run.json")["case"]["t_end_s"] == 0.01);
 }
 
-TEST_CASE("reliability: resuming a completed run to the end it reached does nothing, and to a later end or for "
-          "another case, it is refused and nothing is touched",
+TEST_CASE("reliability: a completed run resumed to a later end ends with the bytes of a run to that end, "
+          "to its own end it does nothing, and to an earlier end or for another case it is refused",
           "[reliability][scenario]") {
-  // A completed run keeps no checkpoint; a kill between its last write and its exit leaves such a
-  // folder, so a resume there must neither fail nor rewrite anything.
+  // A completed run keeps the checkpoint of its last step, taken before the end's own record and
+  // snapshot, so that it can be extended as if it had never stopped.
   TempDir dir;
   const std::vector<std::string> base{"--dx", "2.5e-4", "--snapshot-interval", "0.004", "--quiet"};
-  const fs::path out = dir / "done";
-  const auto with = [&](const std::vector<std::string>& extra) {
+  const auto ending = [&](const std::string& t_end, const fs::path& out) {
+    return base + std::vector<std::string>{"--t-end", t_end, "--out", out.string()};
+  };
+  const fs::path whole = dir / "whole", out = dir / "extended";
+  REQUIRE(run(falling_cylinder, ending("0.01", whole), dir).exit_code == 0);
+  REQUIRE(run(falling_cylinder, ending("0.005", out), dir).exit_code == 0);
+  REQUIRE(fs::exists(out / "checkpoint.bin"));
+  const auto resume = [&](const std::vector<std::string>& extra) {
     return base + extra + std::vector<std::string>{"--resume", out.string()};
   };
-  REQUIRE(run(falling_cylinder, base + std::vector<std::string>{"--t-end", "0.005", "--out", out.string()}, dir)
-              .exit_code == 0);
-  REQUIRE_FALSE(fs::exists(out / "checkpoint.bin"));
-  const std::string run_json = read_bytes(out / "run.json"), bodies = read_bytes(out / "bodies.npy");
-  const auto untouched = [&] { return read_bytes(out / "run.json") == run_json && read_bytes(out / "bodies.npy") == bodies; };
+  const std::string run_json = read_bytes(out / "run.json"), bodies = read_bytes(out / "bodies.npy"),
+                    checkpoint = read_bytes(out / "checkpoint.bin");
+  const auto untouched = [&] {
+    return read_bytes(out / "run.json") == run_json && read_bytes(out / "bodies.npy") == bodies &&
+           read_bytes(out / "checkpoint.bin") == checkpoint;
+  };
 
-  const Outcome same = run(falling_cylinder, with({"--t-end", "0.005"}), dir);
+  const Outcome same = run(falling_cylinder, resume({"--t-end", "0.005"}), dir);
   INFO("same-end stderr: " << same.stderr_text);
   CHECK(same.exit_code == 0);
   CHECK_THAT(same.stderr_text, Contains("has completed") && Contains("nothing to resume"));
   CHECK(untouched());
 
-  const Outcome later = run(falling_cylinder, with({"--t-end", "0.01"}), dir);
-  INFO("later-end stderr: " << later.stderr_text);
-  CHECK(later.exit_code == 2);
-  CHECK_THAT(later.stderr_text, Contains("t_end_s = 0.01") && Contains("keeps no checkpoint"));
+  const Outcome earlier = run(falling_cylinder, resume({"--t-end", "0.004"}), dir);
+  INFO("earlier-end stderr: " << earlier.stderr_text);
+  CHECK(earlier.exit_code == 2);
+  CHECK_THAT(earlier.stderr_text, Contains("t_end_s = 0.004") && Contains("must end later"));
   CHECK(untouched());
 
-  const Outcome other = run(falling_cylinder, with({"--t-end", "0.005", "--output-interval", "0.002"}), dir);
+  const Outcome other = run(falling_cylinder, resume({"--t-end", "0.01", "--output-interval", "0.002"}), dir);
   INFO("other-case stderr: " << other.stderr_text);
   CHECK(other.exit_code == 2);
   CHECK_THAT(other.stderr_text, Contains("for another case"));
   CHECK(untouched());
+
+  const Outcome later = run(falling_cylinder, resume({"--t-end", "0.01"}), dir);
+  INFO("later-end stderr: " << later.stderr_text);
+  REQUIRE(later.exit_code == 0);
+  require_same_outputs(out, whole);
+  CHECK(read_json(out / "run.json")["resumes"] == 1);
+}
+
+TEST_CASE("reliability: a run stopped at its last step, before its end's outputs, resumed to its end finishes "
+          "them with the bytes of an uninterrupted run, its VTK collections listing every snapshot",
+          "[reliability][scenario]") {
+  // The window a kill can hit while a run finishes: the end's checkpoint is on disk, its record,
+  // snapshot and run.json are not. The resume only writes those.
+  TempDir dir;
+  const std::vector<std::string> args{"--dx", "2.5e-4", "--t-end", "0.005", "--snapshot-interval", "0.002",
+                                      "--vtk", "--quiet"};
+  const fs::path whole = dir / "whole", out = dir / "last";
+  REQUIRE(run(falling_cylinder, args + std::vector<std::string>{"--out", whole.string()}, dir).exit_code == 0);
+  const int steps = read_json(whole / "run.json")["steps"];
+  const Outcome first = run(
+      falling_cylinder,
+      args + std::vector<std::string>{"--out", out.string(), "--debug-stop-after-steps", std::to_string(steps)}, dir);
+  INFO("first stderr: " << first.stderr_text);
+  REQUIRE(first.exit_code == 130);
+  const Outcome second = run(falling_cylinder, args + std::vector<std::string>{"--resume", out.string()}, dir);
+  INFO("resume stderr: " << second.stderr_text);
+  REQUIRE(second.exit_code == 0);
+  require_same_outputs(out, whole);
+  CHECK(read_json(out / "run.json")["status"] == "completed");
+  CHECK(read_json(out / "run.json")["steps"] == steps);
+  // Interrupted mid-run and resumed, the collections still list the snapshots before the stop.
+  const fs::path mid = dir / "mid";
+  REQUIRE(run(falling_cylinder,
+              args + std::vector<std::string>{"--out", mid.string(), "--debug-stop-after-steps", std::to_string(steps / 2)},
+              dir)
+              .exit_code == 130);
+  REQUIRE(run(falling_cylinder, args + std::vector<std::string>{"--resume", mid.string()}, dir).exit_code == 0);
+  CHECK(read_bytes(mid / "vtk" / "particles.pvd") == read_bytes(whole / "vtk" / "particles.pvd"));
+  CHECK(read_bytes(mid / "vtk" / "bodies.pvd") == read_bytes(whole / "vtk" / "bodies.pvd"));
+  CHECK(read_bytes(out / "vtk" / "particles.pvd") == read_bytes(whole / "vtk" / "particles.pvd"));
 }
 
 TEST_CASE("reliability: couette_migration stopped by SIGINT or killed by SIGKILL and resumed ends with the bytes "
