@@ -61,6 +61,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // Coarse, short cases: a few seconds of CPU each.
 const std::vector<std::string> falling_case{"--dx", "2.5e-4", "--t-end", "0.01", "--snapshot-interval", "0.004", "--quiet"};
+// The coarse falling cylinder with a snapshot every 0.004 s, to `t_end` into `out` (the end-time tests).
+const std::vector<std::string> falling_short{"--dx", "2.5e-4", "--snapshot-interval", "0.004", "--quiet"};
+std::vector<std::string> falling_short_to(const std::string& t_end, const fs::path& out) {
+  return falling_short + std::vector<std::string>{"--t-end", t_end, "--out", out.string()};
+}
+
 const std::vector<std::string> couette_case{"--dx",   "2.5e-4", "--t-end",           "0.03",
                                             "--output-interval", "0.001", "--snapshot-interval", "0.01", "--quiet"};
 
@@ -292,10 +298,7 @@ TEST_CASE("reliability: a run resumed with a later --t-end ends with the bytes o
   // to 0.01 s gives the bytes of a run to 0.01 s; asking for an end before the checkpoint's time
   // exits 2 and leaves the folder as it was.
   TempDir dir;
-  const std::vector<std::string> base{"--dx", "2.5e-4", "--snapshot-interval", "0.004", "--quiet"};
-  const auto with_end = [&](const std::string& t_end, const fs::path& out) {
-    return base + std::vector<std::string>{"--t-end", t_end, "--out", out.string()};
-  };
+  const auto& with_end = falling_short_to;
   const fs::path whole = dir / "whole";
   REQUIRE(run(falling_cylinder, with_end("0.01", whole), dir).exit_code == 0);
   const int steps = read_json(whole / "run.json")["steps"];
@@ -326,10 +329,8 @@ TEST_CASE("reliability: a completed run resumed to a later end ends with the byt
   // A completed run keeps the checkpoint of its last step, taken before the end's own record and
   // snapshot, so that it can be extended as if it had never stopped.
   TempDir dir;
-  const std::vector<std::string> base{"--dx", "2.5e-4", "--snapshot-interval", "0.004", "--quiet"};
-  const auto ending = [&](const std::string& t_end, const fs::path& out) {
-    return base + std::vector<std::string>{"--t-end", t_end, "--out", out.string()};
-  };
+  const auto& base = falling_short;
+  const auto& ending = falling_short_to;
   const fs::path whole = dir / "whole", out = dir / "extended";
   REQUIRE(run(falling_cylinder, ending("0.01", whole), dir).exit_code == 0);
   REQUIRE(run(falling_cylinder, ending("0.005", out), dir).exit_code == 0);
