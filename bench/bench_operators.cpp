@@ -16,6 +16,7 @@
 #include <omp.h>
 #endif
 
+#include "bench/jittered_lattice.hpp"
 #include "engine/aligned.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
@@ -38,13 +39,7 @@ void parallel_blocks(int32_t n_blocks, F&& f) {
   for (int32_t c = 0; c < n_chunks; ++c) f(BlockRange{c * chunk, std::min(n_blocks, (c + 1) * chunk)});
 }
 
-struct Fixture {
-  static constexpr int side = 346;
-  static constexpr double dx = 1.0 / side;
-  ParticleStore store;
-  CoreFields f;
-  NeighbourSearch search;
-  WendlandQuintic kernel;
+struct Fixture : bench::JitteredLattice {
   int32_t n_blocks = 0;
   int64_t pairs = 0;
   Field volume, bxx, bxy, byy, bhxx, bhxy, bhyy;
@@ -53,29 +48,9 @@ struct Fixture {
   Field gx, gy, g4[4], pgx, pgy;       // first-derivative outputs, also second-derivative inputs
   Field out1, out2, out3, out4, div;   // outputs
 
-  static SearchDomain domain() {
-    SearchDomain d;
-    d.x_max = side * dx;
-    d.y_max = side * dx;
-    d.periodic_x = true;
-    return d;
-  }
-
-  Fixture() : f(CoreFields::register_in(store)), search(domain(), support_over_spacing * dx), kernel(WendlandQuintic::for_spacing(dx)) {
-    std::mt19937_64 rng(2024);
-    std::uniform_real_distribution<double> jit(-0.25 * dx, 0.25 * dx), vol(0.9, 1.1), noise(-1, 1);
+  Fixture() {
+    std::uniform_real_distribution<double> vol(0.9, 1.1), noise(-1, 1);
     const int32_t n = side * side;
-    store.resize(n);
-    {
-      auto x = store[f.x];
-      auto y = store[f.y];
-      for (int32_t k = 0; k < n; ++k) {
-        x[k] = (k % side + 0.5) * dx + jit(rng);
-        y[k] = (k / side + 0.5) * dx + jit(rng);
-      }
-    }
-    search.sort(store, f.x, f.y);
-    search.build(store, f.x, f.y);
     n_blocks = search.blocks().n_blocks();
     pairs = search.pairs();
     const auto padded = std::size_t(store.padded_size());

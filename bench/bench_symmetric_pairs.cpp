@@ -27,6 +27,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/jittered_lattice.hpp"
 #include "engine/aligned.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
@@ -45,13 +46,7 @@ struct HalfList {
   int64_t rows = 0, entries = 0, pairs = 0;
 };
 
-struct Fixture {
-  static constexpr int side = 346;
-  static constexpr double dx = 1.0 / side;
-  ParticleStore store;
-  CoreFields f;
-  NeighbourSearch search;
-  WendlandQuintic kernel;
+struct Fixture : bench::JitteredLattice {
   int32_t n = 0, n_blocks = 0, padded = 0;
   Field volume, bxx, bxy, byy, p, rho, gx, gy, gx_ref, gy_ref;
   aligned_vector<uint8_t> flags;
@@ -62,32 +57,9 @@ struct Fixture {
   HalfList half;
   int half_balanced = -1;
 
-  static SearchDomain domain() {
-    SearchDomain d;
-    d.x_max = side * dx;
-    d.y_max = side * dx;
-    d.periodic_x = true;
-    return d;
-  }
-
-  Fixture()
-      : f(CoreFields::register_in(store)),
-        search(domain(), support_over_spacing * dx),
-        kernel(WendlandQuintic::for_spacing(dx)) {
-    std::mt19937_64 rng(2024);
-    std::uniform_real_distribution<double> jit(-0.25 * dx, 0.25 * dx), vol(0.9, 1.1), noise(-1, 1);
+  Fixture() {
+    std::uniform_real_distribution<double> vol(0.9, 1.1), noise(-1, 1);
     n = side * side;
-    store.resize(n);
-    {
-      auto x = store[f.x];
-      auto y = store[f.y];
-      for (int32_t k = 0; k < n; ++k) {
-        x[k] = (k % side + 0.5) * dx + jit(rng);
-        y[k] = (k / side + 0.5) * dx + jit(rng);
-      }
-    }
-    search.sort(store, f.x, f.y);
-    search.build(store, f.x, f.y);
     n_blocks = search.blocks().n_blocks();
     padded = int32_t(store.padded_size());
     for (Field* q : {&volume, &bxx, &bxy, &byy, &bhxx, &bhxy, &bhyy, &p, &rho, &gx, &gy, &gx_ref, &gy_ref})
