@@ -21,7 +21,6 @@
 // the half rows alone). Counters: entries (list slots, padding included), pairs_listed.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -43,7 +42,7 @@ using Field = aligned_vector<double>;
 struct HalfList {
   std::vector<int64_t> block_begin;
   std::vector<int32_t> neighbour;
-  int64_t rows = 0, entries = 0, pairs = 0;
+  int64_t entries = 0, pairs = 0;
 };
 
 struct Fixture : bench::JitteredLattice {
@@ -205,7 +204,6 @@ struct Fixture : bench::JitteredLattice {
           }
         }
         half.neighbour.insert(half.neighbour.end(), row.begin(), row.end());
-        ++half.rows;
       }
       half.block_begin[bk + 1] = int64_t(half.neighbour.size());
     }
