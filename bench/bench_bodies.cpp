@@ -5,6 +5,10 @@
 // particle-step. What the bodies add per step is their surface passes (boundary pressure or the IB
 // markers), the rigid-body update and the contact broad and narrow phases; the ratio of the two
 // ns_per_particle_step figures is the measure (compare within one run: the machine drifts).
+// With rebuild:1 every step sorts and rebuilds the neighbour lists (and the IB lists with them):
+// the cost of a rebuilding step, which with the measured rebuilds_per_step splits a step's time
+// into the held-list step and the rebuilds (the 100 bodies stir the fluid, so their box rebuilds
+// more often than the one-body box).
 // BM_bodies_pass times each pass of the stage pipeline alone, in ns per particle, to show where
 // the difference goes; the passes run as in a corrector stage (after a whole step), so the body
 // force pass keeps the step's contact forces (they are made in the predictor).
@@ -35,12 +39,17 @@ std::unique_ptr<Simulation> make_sedimentation(int bodies, const std::string& me
 void BM_bodies_step(benchmark::State& state) {
   set_threads(int(state.range(2)));
   const std::string method = state.range(1) ? "ib" : "direct";
+  const bool rebuild_every_step = state.range(3) != 0;
   auto sim = make_sedimentation(int(state.range(0)), method);
   constexpr int steps_per_iteration = 10;
   const int64_t steps0 = sim->steps(), builds0 = sim->neighbour_builds();
   const int64_t ib_builds0 = sim->immersed_boundary().list_builds();
-  for (auto _ : state)
-    for (int k = 0; k < steps_per_iteration; ++k) sim->step();
+  for (auto _ : state) {
+    for (int k = 0; k < steps_per_iteration; ++k) {
+      if (rebuild_every_step) sim->invalidate_neighbour_lists();
+      sim->step();
+    }
+  }
   const double steps = double(sim->steps() - steps0);
   state.counters["rebuilds_per_step"] = double(sim->neighbour_builds() - builds0) / steps;
   const double n = sim->store().size();
@@ -59,8 +68,9 @@ void BM_bodies_step(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_bodies_step)
-    ->ArgsProduct({{1, 100}, {0, 1}, {1, 2}})
-    ->ArgNames({"bodies", "ib", "threads"})
+    ->ArgsProduct({{1, 100}, {0, 1}, {1, 2}, {0}})
+    ->ArgsProduct({{1, 100}, {0, 1}, {2}, {1}})
+    ->ArgNames({"bodies", "ib", "threads", "rebuild"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
