@@ -14,6 +14,11 @@ std::span<const std::string_view> choice_names(BodyMethod) {
   return names;
 }
 
+std::span<const std::string_view> choice_names(DirectViscousTraction) {
+  static constexpr std::array<std::string_view, 2> names{"gradient", "wall_fit"};
+  return names;
+}
+
 const std::vector<Parameter<FluidParameters>>& fluid_parameter_table() {
   using P = FluidParameters;
   using kernels::RenormalisationParams;
@@ -81,6 +86,11 @@ const std::vector<Parameter<FluidParameters>>& fluid_parameter_table() {
       parameter<P, &P::body_method>("solid.method", "", finite,
                                     "solid-boundary treatment of the bodies: direct (body particles) or ib "
                                     "(immersed boundary)"),
+      parameter<P, &P::direct_viscous_traction>(
+          "solid.direct.viscous_traction", "", finite,
+          "viscous traction of eqs. 16-17 at a body particle: gradient (its renormalised velocity "
+          "gradient, the paper) or wall_fit (tangential, from a no-slip fit of the fluid next to it; "
+          "docs/method.md 7.8)"),
       parameter<P, &P::ib_sweeps>("solid.ib.sweeps", "", at_least(1),
                                   "forcing sweeps per stage (1 = the paper; more = multi-direct forcing)"),
       parameter<P, &P::ib_marker_spacing_dx0>("solid.ib.marker_spacing_dx0", "dx0", positive,

@@ -36,6 +36,14 @@ enum class BodyMethod : uint8_t {
 };
 std::span<const std::string_view> choice_names(BodyMethod);
 
+// How the direct method's eqs. 16-17 take the viscous traction n . tau at a body particle
+// (docs/method.md §7.8).
+enum class DirectViscousTraction : uint8_t {
+  gradient,  // mu (grad V + grad V^T) . n with the particle's renormalised gradient (eq. 4): the paper
+  wall_fit,  // mu dU_t/dn t from a no-slip fit of the fluid neighbours' relative velocity (kernels/wall_shear.hpp)
+};
+std::span<const std::string_view> choice_names(DirectViscousTraction);
+
 struct FluidParameters {
   // ---- fluid ----
   double rho0 = 1000;      // reference density [kg/m^3]
@@ -77,6 +85,7 @@ struct FluidParameters {
   // 0: frictionless.
   double contact_friction = 0;
   BodyMethod body_method = BodyMethod::direct;
+  DirectViscousTraction direct_viscous_traction = DirectViscousTraction::gradient;
   int ib_sweeps = 1;                   // IB forcing sweeps per stage: 1 = the paper, more = multi-direct forcing
   double ib_marker_spacing_dx0 = 1;    // IB marker spacing on body surfaces [dx0]
   // IB markers moved inward from the surface along its normal [dx0]; 0 = on the surface (the

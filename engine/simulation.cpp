@@ -62,6 +62,7 @@ Simulation::Simulation(const FluidParameters& params, const SearchDomain& domain
   bax_ = scratch("boundary_ax");
   bay_ = scratch("boundary_ay");
   p_lagged_ = scratch("p_lagged");
+  wall_shear_ = scratch("wall_shear");
   shift_x_ = scratch("shift_x");
   shift_y_ = scratch("shift_y");
 }

@@ -298,6 +298,8 @@ class Simulation {
   FieldId<double> vx_n_, vy_n_, rho_n_;                // state n kept through the stages
   FieldId<double> bax_, bay_;                          // boundary particle acceleration
   FieldId<double> p_lagged_;                           // p before the boundary-pressure pass (eq. 13)
+  FieldId<double> wall_shear_;                         // body particles: mu dU_t/dn (wall_fit traction)
+  std::vector<double> body_angular_velocity_;          // by body, for the wall_fit traction
   FieldId<double> shift_x_, shift_y_;                  // shifting displacement
   aligned_vector<double> pair_records_;                // (x, y, omega, q) per particle, see pair_context_with_records
   // The stage runs (run_stage and run_pass count them), and the one whose pressure gradient pass

@@ -10,6 +10,7 @@
 #include "kernels/boundary_pressure.hpp"
 #include "kernels/derivatives.hpp"
 #include "kernels/renormalised_velocity_derivatives.hpp"
+#include "kernels/wall_shear.hpp"
 
 namespace ibsph {
 
@@ -160,11 +161,28 @@ void Simulation::pass_body_forces() {
 }
 
 void Simulation::direct_body_forces() {
-  // Eqs. 16-17: f_b = sum_j (-P_j n_j + n_j . tau_j) dS_j, m_b = sum_j R_j x (...),
-  // tau = mu (grad V + grad V^T) at the body particle. Serial, in particle order (deterministic).
+  // Eqs. 16-17: f_b = sum_j (-P_j n_j + n_j . tau_j) dS_j, m_b = sum_j R_j x (...), with
+  // n . tau = mu (grad V + grad V^T) . n at the body particle (gradient, the paper) or the
+  // tangential mu dU_t/dn t of kernels/wall_shear.hpp (wall_fit; docs/method.md §7.8). The sums are
+  // serial, in particle order (deterministic).
   for (auto& b : bodies_) {
     b.force = {};
     b.torque = 0;
+  }
+  const bool wall_fit = params_.direct_viscous_traction == DirectViscousTraction::wall_fit;
+  if (wall_fit) {
+    body_angular_velocity_.resize(bodies_.size());
+    for (std::size_t k = 0; k < bodies_.size(); ++k) body_angular_velocity_[k] = bodies_[k].state.angular_velocity;
+    const auto ctx = pair_context();
+    const kernels::WallShearIn in{store_[core_.kind],
+                                  store_[core_.owner],
+                                  {store_[core_.nx], store_[core_.ny]},
+                                  {store_[core_.vx], store_[core_.vy]},
+                                  body_angular_velocity_,
+                                  {store_[dvx_dx_], store_[dvx_dy_], store_[dvy_dx_], store_[dvy_dy_]},
+                                  params_.mu};
+    auto shear = store_[wall_shear_];
+    for_each_block_range(ctx.blocks.n_blocks(), [&](kernels::BlockRange r) { kernels::wall_shear(ctx, in, shear, r); });
   }
   const int32_t n = store_.size();
   const auto kind = store_[core_.kind];
@@ -172,13 +190,19 @@ void Simulation::direct_body_forces() {
   const auto x = store_[core_.x], y = store_[core_.y], p = store_[core_.p], nx = store_[core_.nx], ny = store_[core_.ny];
   const auto ds = store_[core_.arc_length];
   const auto dvx_dx = store_[dvx_dx_], dvx_dy = store_[dvx_dy_], dvy_dx = store_[dvy_dx_], dvy_dy = store_[dvy_dy_];
+  const auto wall_shear = store_[wall_shear_];
   const double mu = params_.mu;
   const auto box = search_.periodic_box();
   for (int32_t i = 0; i < n; ++i) {
     if (kind[i] != static_cast<uint8_t>(ParticleKind::body)) continue;
     auto& b = bodies_[std::size_t(owner[i])];
-    const double txx = 2 * mu * dvx_dx[i], tyy = 2 * mu * dvy_dy[i], txy = mu * (dvx_dy[i] + dvy_dx[i]);
-    const Vec2 traction{-p[i] * nx[i] + txx * nx[i] + txy * ny[i], -p[i] * ny[i] + txy * nx[i] + tyy * ny[i]};
+    Vec2 traction;
+    if (wall_fit) {  // tangential only, along t = (-n_y, n_x)
+      traction = {-p[i] * nx[i] - wall_shear[i] * ny[i], -p[i] * ny[i] + wall_shear[i] * nx[i]};
+    } else {
+      const double txx = 2 * mu * dvx_dx[i], tyy = 2 * mu * dvy_dy[i], txy = mu * (dvx_dy[i] + dvy_dx[i]);
+      traction = {-p[i] * nx[i] + txx * nx[i] + txy * ny[i], -p[i] * ny[i] + txy * nx[i] + tyy * ny[i]};
+    }
     double rx = x[i] - b.state.position.x, ry = y[i] - b.state.position.y;  // X^n: held in the stages
     box.minimum_image(rx, ry);
     b.force += ds[i] * traction;
