@@ -60,11 +60,17 @@ def held_ellipse(a, b, mu, G=1.0, theta=0.0, N=800):
     return {"x": xm, "y": ym, "nx": nx, "ny": ny, "L": L, "p": -(fx * nx + fy * ny), "ft": fx * tx + fy * ty}
 
 
+def panel_torques(sol):
+    """Each panel's pressure and viscous torque (per unit depth) of a held_ellipse() solution."""
+    x, y, nx, ny, L = sol["x"], sol["y"], sol["nx"], sol["ny"], sol["L"]
+    pressure = L * (-sol["p"]) * (x * ny - y * nx)
+    viscous = L * sol["ft"] * (x * nx + y * ny)  # r x t with t = (-ny, nx)
+    return pressure, viscous
+
+
 def torques(sol):
     """Total, pressure and viscous torque (per unit depth) of a held_ellipse() solution."""
-    x, y, nx, ny, L = sol["x"], sol["y"], sol["nx"], sol["ny"], sol["L"]
-    pressure = np.sum(L * (-sol["p"]) * (x * ny - y * nx))
-    viscous = np.sum(L * sol["ft"] * (x * nx + y * ny))  # r x t with t = (-ny, nx)
+    pressure, viscous = (np.sum(part) for part in panel_torques(sol))
     return pressure + viscous, pressure, viscous
 
 

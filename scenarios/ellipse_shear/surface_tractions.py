@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from held_ellipse_stokes import held_ellipse, torques  # noqa: E402
+from held_ellipse_stokes import held_ellipse, panel_torques, torques  # noqa: E402
 
 PARTS = 12
 
@@ -43,6 +43,12 @@ def parameter_angle(lx, ly, a, b):
         df = -(dxp * dxp + dyp * dyp) - (lx - ex) * a * np.cos(t) - (ly - ey) * b * np.sin(t)
         t = t - f / df
     return t
+
+
+def perimeter(a, b):
+    """The ellipse's perimeter (trapezoid rule; the body particles share it equally)."""
+    t = np.linspace(0.0, 2.0 * math.pi, 20001)
+    return float(np.trapz(np.hypot(a * np.sin(t), b * np.cos(t)), t))
 
 
 def main():
@@ -80,10 +86,9 @@ def main():
     c, s = math.cos(theta), math.sin(theta)
     ref = held_ellipse(a, b, mu, theta=theta, N=800)
     ref_part = part_of(parameter_angle(c * ref["x"] + s * ref["y"], -s * ref["x"] + c * ref["y"], a, b))
-    ref_tp = ref["L"] * ref["p"] * -(ref["x"] * ref["ny"] - ref["y"] * ref["nx"])
-    ref_tv = ref["L"] * ref["ft"] * (ref["x"] * ref["nx"] + ref["y"] * ref["ny"])
+    ref_tp, ref_tv = panel_torques(ref)
     body_particles = np.nonzero(kind == 2)[0]
-    ds = case_perimeter(a, b) / len(body_particles)
+    ds = perimeter(a, b) / len(body_particles)
     dW_over_r = -140.0 / (math.pi * h**4)  # Wendland C2 in 2D: dW/dr / r = this * (1 - q)^3
     rows = [[] for _ in range(PARTS)]
     for i in body_particles:
@@ -124,11 +129,6 @@ def main():
     print(f" torque: pressure {sums[0]:+.4e} (Stokes {sums[1]:+.4e}), viscous {sums[2]:+.4e} (Stokes {sums[3]:+.4e}), "
           f"total {sums[0] + sums[2]:+.4e}; with the viscous traction's tangential part only {sums[0] + sums[4]:+.4e}")
     return 0
-
-
-def case_perimeter(a, b):
-    t = np.linspace(0.0, 2.0 * math.pi, 20001)
-    return float(np.trapz(np.hypot(a * np.sin(t), b * np.cos(t)), t))
 
 
 if __name__ == "__main__":
