@@ -38,6 +38,13 @@ endif()
 catch_discover_tests(ibsph_tests ${IBSPH_TEST_SPEC} PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 add_test(NAME "test names: none holds a semicolon (ctest would cut it into entries that run nothing)"
          COMMAND ${CMAKE_COMMAND} -DTESTS=$<TARGET_FILE:ibsph_tests> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
+# Every relative link and heading anchor of the Markdown files, and every docs/ path named in the
+# sources, resolves (scripts/check_doc_links.py; standard-library Python).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "documents: every link, anchor and docs/ path in the tree resolves"
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_doc_links.py ${PROJECT_SOURCE_DIR})
+endif()
 
 # The engine as an installed package, used by a program outside the tree (tests/install_example).
 # Not in the sanitizer build (the example is compiled without the sanitizers' runtime).
