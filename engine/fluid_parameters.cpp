@@ -98,7 +98,8 @@ const std::vector<Parameter<FluidParameters>>& fluid_parameter_table() {
       parameter<P, &P::ib_marker_retraction_dx0>("solid.ib.marker_retraction_dx0", "dx0", non_negative,
                                                  "markers moved inward from the surface by this (0 = on the "
                                                  "surface, the paper, right for slow flow; 0.75 suits boundary "
-                                                 "layers as thin as the kernel: docs/validation.md 3.3)"),
+                                                 "layers as thin as the kernel: "
+                                                 "docs/validation/immersed_boundary.md 3.3)"),
   };
   return table;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The solver's parameters: the fluid, the numerics, the solid-boundary method and the contact
 // model. Each member's initialiser is its default, and the defaults are the configuration the
-// benchmarks were validated with (docs/validation.md); the paper's literal choices stay
+// benchmarks were validated with (docs/validation/README.md); the paper's literal choices stay
 // available by name (eq. 30 shifting: ShiftingLaw::xu; markers on the surface:
 // ib_marker_retraction_dx0 = 0).
 //

@@ -1,6 +1,6 @@
 // Coarse versions of the paper's two benchmarks as regression tests: the real
 // scenario binaries at dx0 = 2.5e-4 m, checked against the published reference curves by the
-// analysis scripts' --check. The bounds come from the runs in docs/validation.md §1.4, §2.3, §4 (each test says
+// analysis scripts' --check. The bounds come from the runs in docs/validation/falling_cylinder.md §1.4, §2.3, §4 (each test says
 // which figures); they guard the physics of the direct boundary treatment, the
 // shifting and the body coupling. The sanitizer stage of .ci/run skips these: under ASan they
 // take ten times as long and test no more memory paths than the
@@ -28,7 +28,7 @@ expect(drift < 1e-5, 'mean density within 1e-5 of rho0')
 
 TEST_CASE("regression: falling cylinder, direct, dx0 = 2.5e-4 m, v(t) within 3 % of Glowinski at t = 0.1, 0.2, 0.3 s",
           "[regression][long]") {
-  // Convergence study (docs/validation.md §1.4, falling cylinder, direct): |v - v_ref| / v_ref at
+  // Convergence study (docs/validation/falling_cylinder.md §1.4, falling cylinder, direct): |v - v_ref| / v_ref at
   // t = 0.1 / 0.2 / 0.3 s is 1.5 / 1.9 / 2.6 % at dx0 = 2.5e-4 m, 2.4 / 1.1 / 2.0 % at 2e-4 m and
   // 4.2 / 0.3 / 0.7 % at 1e-4 m. The bound, 3 %, is the largest coarse figure (2.6 %) with 0.4
   // points of headroom: a regression guard on the coarse answer (a change that moves it by more
@@ -47,14 +47,14 @@ TEST_CASE("regression: falling cylinder, direct, dx0 = 2.5e-4 m, v(t) within 3 %
   CHECK(check.status == 0);
   // The closed box holds its fluid's volume (docs/method.md §5.6), so the mean density stays at rho0
   // up to the spread of rho about it: measured 4.1e-7 over this run, 3.9e-7 over the paper's 0.8 s
-  // at 1e-4 m (docs/validation.md §6.1). 1e-5 is the cavity test's bound (tests/test_fluid_volume.cpp);
+  // at 1e-4 m (docs/validation/example_cases.md §6.1). 1e-5 is the cavity test's bound (tests/test_fluid_volume.cpp);
   // without the hold the cavity drifts by 1.5e-2 in 5 s.
   CHECK(numpy_check(dir, mean_density_held(out)));
 }
 
 TEST_CASE("regression: Couette migration, direct, dx0 = 2.5e-4 m, y(t) within 0.003 H of Feng up to t = 3 s",
           "[regression][long]") {
-  // docs/validation.md §2.3, Couette migration, direct, dx0 = 2.5e-4 m: |y - y_ref| / H is 0.0013 at the
+  // docs/validation/couette_migration.md §2.3, Couette migration, direct, dx0 = 2.5e-4 m: |y - y_ref| / H is 0.0013 at the
   // two reference times up to 3 s (0.77 and 2.35 s). The bound 0.003 H is about twice that: a
   // regression guard on the coarse answer; the acceptance bound at the paper's resolution is 0.03 H.
   TempDir dir;

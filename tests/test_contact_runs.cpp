@@ -225,7 +225,7 @@ TEST_CASE("contact runs: an ellipse landing tilted on the floor comes to rest ly
 
 TEST_CASE("contact runs: a fluid particle inside a body of particles is named in the blow-up report", "[contact]") {
   // The direct method's body is a layer of particles; a fluid particle that gets through it (the
-  // coarse falling cylinder at c = 2 m/s, landing: docs/validation.md section 8) has no fluid
+  // coarse falling cylinder at c = 2 m/s, landing: docs/validation/known_problems.md section 8) has no fluid
   // around it and is the first to leave the density bound. Put one there by hand, with a density
   // outside the bound, and the report must say where it is. With IB the fluid fills the body, so
   // nothing is said there.
@@ -277,7 +277,7 @@ TEST_CASE("contact runs: a fluid particle inside a body of particles is named in
 
 TEST_CASE("contact runs: a blow-up with two bodies closer than dx0 names them and the contact force", "[contact]") {
   // Two shapes closer than a spacing leave no room for the fluid between them (the DKT disks by
-  // the direct method at d / dx0 = 30 with a 2 dx0 range: docs/validation.md 7.4). Two IB disks
+  // the direct method at d / dx0 = 30 with a 2 dx0 range: docs/validation/dkt_uhlmann2005.md 7.4). Two IB disks
   // driven at each other without a contact force come within dx0; a density out of bounds then
   // must name the pair, their gap and the contact settings that let them come so close.
   const std::string two_disks = R"({

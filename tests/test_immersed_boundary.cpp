@@ -720,7 +720,7 @@ double at_time(const std::vector<BodyRecord>& rows, double t, Get get) {
 // forcing spreads over the kernel support h = 2.6 dx0 on both sides of the markers, so the body acts
 // larger than R). Retracting the markers compensates it: 0.5 dx0 gives 6-11 % slow, 1 dx0 2-8 % fast,
 // 0.75 dx0 (the default) +4.3, +3.6, -0.9, +0.7, -0.2, -0.1 % at the six points to 0.1 s here, and
-// -2.1 % at 0.1 s at dx0 = 1e-4 m (docs/validation.md §1.3). The bound is the coarse error with a margin of 40 %
+// -2.1 % at 0.1 s at dx0 = 1e-4 m (docs/validation/falling_cylinder.md §1.3). The bound is the coarse error with a margin of 40 %
 // for round-off-level changes in the solver: 6 %.
 TEST_CASE("ib: falling cylinder, coarse, against Glowinski et al. 2001", "[ib][scenario][long]") {
   Stopwatch clock;

@@ -1,5 +1,5 @@
 // Steady slow-flow drag on a fixed cylinder in one cell of a square array (scenarios/cylinder_array,
-// docs/validation.md §6.4) at a / dx0 = 6.4, against Sangani & Acrivos (1982), by both methods: the
+// docs/validation/example_cases.md §6.4) at a / dx0 = 6.4, against Sangani & Acrivos (1982), by both methods: the
 // case file run by `ibsph run` and checked by its analysis script (which holds the force each
 // method's body carries and Sangani & Acrivos's definition of the drag).
 // This is where the immersed boundary's placement of its markers shows: in slow flow the markers on
@@ -35,7 +35,7 @@ std::string run_and_check(const TempDir& dir, const std::string& name, const std
 TEST_CASE("drag: a fixed cylinder in a periodic array, direct and ib (markers on the surface), against Sangani & "
           "Acrivos 1982",
           "[flows][ib][long]") {
-  // Measured (docs/validation.md §6.4): k = F / (mu U) -1.6 % from Sangani & Acrivos with the direct
+  // Measured (docs/validation/example_cases.md §6.4): k = F / (mu U) -1.6 % from Sangani & Acrivos with the direct
   // method at a / dx0 = 6.4 (-1.2 % at 8), -1.0 % with the immersed boundary's markers on the
   // surface (-0.3 % at 8). The drag bound 3 % is about twice the larger error at this resolution; a
   // retraction of 0.75 dx0 gives -8.4 % here and fails it, as it should. The balance against the

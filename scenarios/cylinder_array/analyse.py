@@ -22,7 +22,7 @@ It writes cylinder_array_drag.png (F / (rho0 g A) against time).
 --check: |F / (rho0 g A) - 1| over the last tenth of the run within --balance-tol (default 0.02:
 the run ends where the flow rate is within e^-6 of steady, see case.json; measured 0.981 direct,
 1.002 ib), and k within --drag-tol (default 0.05) of Sangani & Acrivos: measured
-(docs/validation.md §6.4) -1.2 % with the direct method at R / dx0 = 8, the case file's
+(docs/validation/example_cases.md §6.4) -1.2 % with the direct method at R / dx0 = 8, the case file's
 resolution, and -0.3 % with the immersed boundary's markers on the surface (-4.0 % and -6.9 %
 with them retracted by 0.375 and 0.75 dx0); Re = 0.16 is not quite Stokes flow.
 Needs numpy; matplotlib for the figure.

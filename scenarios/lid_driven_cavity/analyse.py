@@ -14,7 +14,7 @@ cavity_snapshot_NNNNNN.png into the first run's folder.
 
 --check exits with status 1 naming every violation:
   |u - u_ref| / U and |v - v_ref| / U at every interior reference point within --tol; the default
-  is the bound for the run's Reynolds number, from the convergence study in docs/validation.md
+  is the bound for the run's Reynolds number, from the convergence study in docs/validation/example_cases.md
   (lid-driven cavity): the error at the resolution of the case file with a margin;
   max |mean rho / rho0 - 1| over the run within --density-tol (0.001).
 Needs numpy; matplotlib for the figures.
@@ -30,7 +30,7 @@ from results import (Checker, analysis_parser, load_runs, parse_bound, plot_snap
                      sph_sample, _pyplot)
 
 # Default bounds on max |velocity - Ghia| / U over the interior reference points, per Reynolds
-# number, about twice the error measured at the case file's resolution (docs/validation.md,
+# number, about twice the error measured at the case file's resolution (docs/validation/example_cases.md,
 # lid-driven cavity): Re 100 at 100 x 100 0.0096 (50 x 50: 0.0142). Re 1000 at 100 x 100 (t U / L =
 # 100) 0.0426, with no second resolution to compare (50 x 50 blows up at the lid's corner): the
 # bound is 1.4 times that error.

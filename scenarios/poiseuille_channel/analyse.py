@@ -13,7 +13,7 @@ eta = y / L, and prints the largest |u - u_exact| / u_max per snapshot (u_max = 
 writes poiseuille_profiles.png (the profiles at the snapshot times against the solution).
 
 --check: the largest deviation over all snapshots within --tol (default 0.0015). The case file
-(25 spacings across) measures 6.8e-4 and 1.7e-4 at 50 spacings (docs/validation.md, Poiseuille):
+(25 spacings across) measures 6.8e-4 and 1.7e-4 at 50 spacings (docs/validation/example_cases.md, Poiseuille):
 second order in dx0, so the error is the discretisation's, and the bound is about twice it.
 Needs numpy; matplotlib for the figure.
 """

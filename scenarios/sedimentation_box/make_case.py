@@ -13,7 +13,7 @@ bottom of the pile carries the weight of the ten rows above it, more than the de
 weights can hold off (which lets the pile squeeze the fluid out from under it), its range to
 3 dx0 (a flat side resting within 2 dx0 of the floor leaves one particle layer of fluid under it,
 which the direct method does not survive), and the contact has Coulomb friction 0.5: without it
-the pile has no angle of repose and keeps creeping (docs/validation.md 7.5). Eq. 13's viscous
+the pile has no angle of repose and keeps creeping (docs/validation/sedimentation_box.md 7.5). Eq. 13's viscous
 term is dropped at the box's four corner particles: with it the run stops at t = 1.85 s at a
 bottom corner (docs/method.md §7.7). Every body has at least 4 spacings on its smallest feature (half its thickness), and
 `ibsph check` finds every gap at least dx0 at the start.

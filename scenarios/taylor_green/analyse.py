@@ -12,7 +12,7 @@ taylor_green_energy.png.
 
 --check: the fitted rate within --rate-tol (relative, default 0.02) of 4 nu k^2, and the field
 error within --field-tol (default 0.03) at every snapshot. The case file (50 x 50) measures a rate
-error of 1.08 % and a field error of 0.0154, 0.61 % and 0.0049 at 100 x 100 (docs/validation.md,
+error of 1.08 % and a field error of 0.0154, 0.61 % and 0.0049 at 100 x 100 (docs/validation/example_cases.md,
 Taylor-Green): the bounds are about twice the case file's figures.
 Needs numpy; matplotlib for the figure.
 """
