@@ -8,6 +8,7 @@ exists. Prints each broken reference as file:line and exits 1 if there is one.
 
 Standard library only (the CI's python3 has no numpy).
 """
+import functools
 import os
 import re
 import sys
@@ -36,23 +37,23 @@ def slug(heading):
     return text.replace(" ", "-")
 
 
-def anchors_of(path, cache={}):
-    if path not in cache:
-        seen, anchors, fenced = {}, set(), False
-        with open(path, encoding="utf-8") as f:
-            for line in f:
-                if FENCE.match(line):
-                    fenced = not fenced
-                    continue
-                m = None if fenced else HEADING.match(line)
-                if not m:
-                    continue
-                base = slug(m.group(2))
-                n = seen.get(base, 0)
-                anchors.add(base if n == 0 else f"{base}-{n}")
-                seen[base] = n + 1
-        cache[path] = anchors
-    return cache[path]
+@functools.lru_cache(maxsize=None)
+def anchors_of(path):
+    """The anchors of a Markdown file's headings (a repeated heading gets -1, -2, ...)."""
+    seen, anchors, fenced = {}, set(), False
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            if FENCE.match(line):
+                fenced = not fenced
+                continue
+            m = None if fenced else HEADING.match(line)
+            if not m:
+                continue
+            base = slug(m.group(2))
+            n = seen.get(base, 0)
+            anchors.add(base if n == 0 else f"{base}-{n}")
+            seen[base] = n + 1
+    return frozenset(anchors)
 
 
 def check_markdown(path, root, problems):
