@@ -6,14 +6,14 @@ exists. Prints each broken reference as file:line and exits 1 if there is one.
 
     python3 scripts/check_doc_links.py [REPO_ROOT]
 
-Standard library only (the CI's python3 has no numpy).
+Standard library only: any python3 runs it, with or without numpy.
 """
 import functools
 import os
 import re
 import sys
 
-SKIP_DIRS = {".git", "build", "build-sanitize"}
+SKIP_DIRS = {".git"}  # and every build* folder (build trees)
 SOURCE_SUFFIXES = (".cpp", ".hpp", ".py", ".json", ".sh", ".txt", ".md")
 LINK = re.compile(r"!?\[(?:[^\[\]]|\[[^\[\]]*\])*\]\(([^()\s]+)(?:\s+\"[^\"]*\")?\)")
 DOCS_PATH = re.compile(r"(?<![\w/.])docs/[\w./-]+?\.md\b")

@@ -24,7 +24,7 @@ Dutsch et al.).
 
 Reference (reference_dutsch1998.csv): Dutsch et al.'s coefficients at Re = 100, KC = 5, Cd = 2.09
 and Ci = 1.45. --check: Cd within --cd-tol and Ci within --ci-tol (relative, default 0.05 each:
-docs/validation/oscillating_cylinder.md, "Oscillating cylinder", says what sets them) by both fits, since the source's
+docs/validation/oscillating_cylinder.md says what sets them) by both fits, since the source's
 pair stands for its force history rather than for one fitting procedure; and at least two fitted
 periods. It writes oscillating_force.png (F / (rho0 U^2 D / 2) against t f over the fitted
 periods, with the two Morison curves).
